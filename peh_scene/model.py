@@ -1,0 +1,236 @@
+"""The scene model: every parameter of a simulation, with its default, in one place.
+
+A scene is a YAML file validated against :class:`Scene`. Unknown keys are errors
+(``extra="forbid"``), NaN and infinity are refused, and every rule that links two
+fields (electrode inside the beam, x1 < x2, a time section for a dynamic load)
+is checked here, so that the solvers can trust what they are given.
+
+Sign and unit conventions (SI throughout):
+
+* the beam lies in the (x, z) plane of the paper, which is OpenFOAM's (x, y) plane;
+* ``direction`` is the undeformed axis angle from +x towards +z;
+* rotations ``psi`` and moments are positive counterclockwise (from +x towards +z);
+* electrode ends are axial coordinates on the undeformed axis measured from the same
+  origin as the clamp's projection on that axis (direction 0: global x).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from .fluid import Fluid
+
+__all__ = [
+    "Scene",
+    "Beam",
+    "Layer",
+    "PiezoLayer",
+    "Layers",
+    "Damping",
+    "Circuit",
+    "Loads",
+    "BaseAcceleration",
+    "Pulse",
+    "Static",
+    "Time",
+    "Initial",
+    "Output",
+    "Newton",
+    "Fluid",
+]
+
+PositiveFloat = Annotated[float, Field(gt=0.0)]
+NonNegativeFloat = Annotated[float, Field(ge=0.0)]
+PositiveInt = Annotated[int, Field(gt=0)]
+
+
+class Section(BaseModel):
+    """Base of every scene section: strict keys, finite numbers, validated defaults."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
+
+
+class Layer(Section):
+    E: PositiveFloat = Field(description="Young's modulus, Pa")
+    nu: Annotated[float, Field(ge=0.0, lt=0.5)] = Field(description="Poisson's ratio")
+    rho: PositiveFloat = Field(description="density, kg/m^3")
+    thickness: PositiveFloat = Field(description="layer thickness, m")
+
+
+class PiezoLayer(Layer):
+    e31: float = Field(description="piezoelectric constant e31, C/m^2")
+    eps33: PositiveFloat = Field(description="permittivity at constant strain eps33^S, F/m")
+
+
+class Layers(Section):
+    substrate: Layer
+    piezo: PiezoLayer | None = Field(
+        default=None, description="one piezoelectric layer on each side (bimorph, parallel)"
+    )
+
+
+class Damping(Section):
+    """Rayleigh damping C = alpha M + beta K (K about the undeformed state)."""
+
+    alpha: NonNegativeFloat = Field(default=0.0, description="mass-proportional, 1/s")
+    beta: NonNegativeFloat = Field(default=0.0, description="stiffness-proportional, s")
+
+
+class Beam(Section):
+    length: PositiveFloat = Field(default=0.58, description="undeformed length, m")
+    clamp: tuple[float, float] = Field(default=(0.12, 0.3), description="(x, z) of the clamp, m")
+    direction: float = Field(default=0.0, description="undeformed axis angle from +x, rad")
+    width: PositiveFloat = Field(default=1.0, description="width b, m")
+    elements: PositiveInt = Field(default=116, description="number of beam elements")
+    theory: Literal["geometrically_exact", "linear"] = "geometrically_exact"
+    shear_correction: Annotated[float, Field(gt=0.0, le=1.0)] = Field(
+        default=5.0 / 6.0, description="shear correction factor of the section"
+    )
+    layers: Layers = Field(
+        default_factory=lambda: Layers(
+            substrate=Layer(E=7.0e10, nu=0.35, rho=2800.0, thickness=3.0e-4),
+            piezo=PiezoLayer(
+                E=6.6e10, nu=0.35, rho=7800.0, thickness=1.0e-4, e31=-12.54, eps33=1.3281e-8
+            ),
+        )
+    )
+    damping: Damping = Field(default_factory=Damping)
+
+    @property
+    def axis(self) -> tuple[float, float]:
+        """Unit vector of the undeformed axis in (x, z)."""
+        return (math.cos(self.direction), math.sin(self.direction))
+
+    @property
+    def axial_origin(self) -> float:
+        """Axial coordinate of the clamp (projection of the clamp on the axis)."""
+        ax, az = self.axis
+        return self.clamp[0] * ax + self.clamp[1] * az
+
+
+class Circuit(Section):
+    electrode: tuple[float, float] = Field(
+        default=(0.12, 0.7), description="axial coordinates (x1, x2) of the electrode ends, m"
+    )
+    resistance: PositiveFloat = Field(default=5.0e4, description="load resistance R, Ohm")
+    coupling: Literal["two_way", "one_way"] = Field(
+        default="two_way",
+        description="two_way: the piezoelectric moment acts on the beam; one_way: it does not",
+    )
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Circuit:
+        x1, x2 = self.electrode
+        if not x1 < x2:
+            raise ValueError(f"electrode ends must satisfy x1 < x2, got x1={x1}, x2={x2}")
+        return self
+
+
+class BaseAcceleration(Section):
+    amplitude: float = Field(description="transverse base acceleration amplitude, m/s^2")
+    frequency: PositiveFloat = Field(description="excitation frequency, Hz")
+
+
+class Pulse(Section):
+    """A transverse force at the tip, half-sine in time, to start a dynamic run."""
+
+    force: float = Field(description="peak transverse tip force, N")
+    start: NonNegativeFloat = Field(default=0.0, description="s")
+    duration: PositiveFloat = Field(description="s")
+
+
+class Loads(Section):
+    tip_force: tuple[float, float] = Field(default=(0.0, 0.0), description="(x, z) dead load, N")
+    tip_moment: float = Field(default=0.0, description="tip moment, N m, counterclockwise")
+    base_acceleration: BaseAcceleration | None = None
+    pulse: Pulse | None = None
+
+
+class Static(Section):
+    steps: PositiveInt = Field(default=20, description="load increments")
+
+
+class Time(Section):
+    dt: PositiveFloat = Field(description="time step, s")
+    end: PositiveFloat = Field(description="end time, s")
+    rho_inf: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
+        default=0.8, description="spectral radius at infinite frequency (generalized-alpha)"
+    )
+
+    @model_validator(mode="after")
+    def _enough_steps(self) -> Time:
+        if self.dt > self.end:
+            raise ValueError(f"dt={self.dt} is larger than end={self.end}")
+        return self
+
+
+class Initial(Section):
+    """Initial state of a dynamic run: a mode shape about the undeformed state."""
+
+    mode: PositiveInt = Field(description="mode number (1 = fundamental)")
+    tip_displacement: float = Field(description="transverse tip displacement of the shape, m")
+    linear: bool = Field(
+        default=True,
+        description="True: add the mode shape to the nodal values; False: first solve the "
+        "static equilibrium under the modal load that produces this tip displacement",
+    )
+
+
+class Output(Section):
+    stations: Annotated[int, Field(ge=2)] = Field(
+        default=581, description="equally spaced stations where psi and positions are written"
+    )
+    every: PositiveInt = Field(default=1, description="write every n-th time step")
+    vtk_every: Annotated[int, Field(ge=0)] = Field(
+        default=0, description="write a ParaView frame every n-th written step (0: only 50 in all)"
+    )
+
+
+class Newton(Section):
+    tolerance: PositiveFloat = Field(
+        default=1e-8, description="relative residual norm at which Newton stops"
+    )
+    max_iterations: PositiveInt = 30
+
+
+class Scene(Section):
+    beam: Beam = Field(default_factory=Beam)
+    circuit: Circuit | None = None
+    loads: Loads | None = None
+    static: Static | None = None
+    time: Time | None = None
+    initial: Initial | None = None
+    output: Output = Field(default_factory=Output)
+    newton: Newton = Field(default_factory=Newton)
+    fluid: Fluid | None = None
+
+    @property
+    def analysis(self) -> Literal["static", "dynamic"]:
+        return "dynamic" if self.time is not None else "static"
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Scene:
+        problems: list[str] = []
+        if self.circuit is not None:
+            if self.beam.layers.piezo is None:
+                problems.append("circuit: a circuit needs beam.layers.piezo")
+            s0 = self.beam.axial_origin
+            s1 = s0 + self.beam.length
+            x1, x2 = self.circuit.electrode
+            tol = 1e-12 * max(1.0, abs(s1))
+            if x1 < s0 - tol or x2 > s1 + tol:
+                problems.append(
+                    f"circuit.electrode: [{x1}, {x2}] lies outside the beam [{s0:g}, {s1:g}]"
+                )
+        loads = self.loads
+        if self.time is None:
+            if loads is not None and (loads.base_acceleration or loads.pulse):
+                problems.append("time: base_acceleration and pulse loads need a time section")
+            if self.initial is not None:
+                problems.append("time: an initial mode shape needs a time section")
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self
