@@ -1,26 +1,98 @@
-"""The ``fluid:`` section of a scene: the flow around the beam and its OpenFOAM case."""
+"""The ``fluid:`` section of a scene: the flow around the beam and its OpenFOAM case.
+
+The fluid is incompressible (pimpleFoam); ``density`` scales OpenFOAM's kinematic
+pressure to pascal and ``viscosity / density`` is the kinematic viscosity of the case.
+The default domain (``geometry: channel``) is our choice, the paper gives none: see
+``openfoam_cases.geometry.channel``.
+"""
 
 from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-__all__ = ["Fluid"]
+__all__ = ["Fluid", "ChannelDomain", "ExistingCase"]
 
 PositiveFloat = Annotated[float, Field(gt=0.0)]
+PositiveInt = Annotated[int, Field(gt=0)]
 
 
-class Fluid(BaseModel):
+class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True)
 
+
+class ChannelDomain(_Section):
+    """Bounds of the default channel (OpenFOAM x, y = the beam's x, z), m."""
+
+    x_inlet: float = Field(default=-0.38, description="inlet plane x, m (0.5 m before the clamp)")
+    x_outlet: float = Field(default=2.0, description="outlet plane x, m (1.3 m after the tip)")
+    y_bottom: float = Field(default=0.0, description="bottom wall y, m")
+    y_top: float = Field(default=0.6, description="top wall y, m")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> ChannelDomain:
+        if not self.x_inlet < self.x_outlet:
+            raise ValueError(f"x_inlet={self.x_inlet} must be less than x_outlet={self.x_outlet}")
+        if not self.y_bottom < self.y_top:
+            raise ValueError(f"y_bottom={self.y_bottom} must be less than y_top={self.y_top}")
+        return self
+
+
+class ExistingCase(_Section):
+    """A 2D incompressible OpenFOAM case of one's own, to be coupled as it is."""
+
+    path: str = Field(description="case directory (with constant/polyMesh, 0/ and system/)")
+    beam_patches: list[str] = Field(
+        min_length=1, description="wall patches that move with the beam"
+    )
+    inlet_velocity_patch: str | None = Field(
+        default=None, description="patch whose U value is set to inlet_velocity (none: keep 0/U)"
+    )
+
+
+class Fluid(_Section):
     density: PositiveFloat = Field(default=20.0, description="fluid density rho, kg/m^3")
     viscosity: PositiveFloat = Field(default=0.2, description="dynamic viscosity mu, Pa s")
     inlet_velocity: PositiveFloat = Field(default=15.0, description="uniform inlet speed, m/s")
-    geometry: Literal["channel", "turek_hron"] = "channel"
-    mesh: Literal["coarse", "medium", "fine"] = "coarse"
+    geometry: Literal["channel", "turek_hron", "existing"] = Field(
+        default="channel", description="built-in domain, or 'existing' for a case of one's own"
+    )
+    domain: ChannelDomain = Field(default_factory=ChannelDomain)
+    case: ExistingCase | None = Field(default=None, description="with geometry: existing")
+    mesh: Literal["coarse", "medium", "fine"] = Field(
+        default="coarse", description="mesh level; each has about twice the cells of the one before"
+    )
+    cells_along_beam: PositiveInt | None = Field(
+        default=None, description="overrides the mesh level: cells along the beam"
+    )
     dt: PositiveFloat = Field(default=2.0e-4, description="fluid time step, s")
     write_interval: PositiveFloat = Field(default=0.01, description="field output interval, s")
+    outer_correctors: PositiveInt = Field(
+        default=10, description="maximum PIMPLE outer correctors (= coupling iterations) a step"
+    )
+    outer_tolerance: PositiveFloat = Field(
+        default=1e-4, description="initial residual of U and p that ends the outer loop"
+    )
+    correctors: PositiveInt = Field(default=3, description="PIMPLE pressure correctors")
+    non_orthogonal_correctors: Annotated[int, Field(ge=0)] = Field(
+        default=1, description="non-orthogonal correctors"
+    )
+    lumped_points: Annotated[int, Field(ge=2)] | None = Field(
+        default=None,
+        description="lumped points along the beam (none: beam nodes thinned to at most one per "
+        "two fluid cells along the beam)",
+    )
     viscous_traction: bool = Field(
         default=False, description="add wall shear stress to the beam load (lagged one step)"
     )
+
+    @model_validator(mode="after")
+    def _case_matches_geometry(self) -> Fluid:
+        if self.geometry == "existing" and self.case is None:
+            raise ValueError("geometry 'existing' needs a case: {path, beam_patches}")
+        if self.geometry != "existing" and self.case is not None:
+            raise ValueError(
+                f"case is only used with geometry 'existing' (got geometry '{self.geometry}')"
+            )
+        return self

@@ -172,10 +172,11 @@ class Initial(Section):
 
     mode: PositiveInt = Field(description="mode number (1 = fundamental)")
     tip_displacement: float = Field(description="transverse tip displacement of the shape, m")
-    linear: bool = Field(
-        default=True,
-        description="True: add the mode shape to the nodal values; False: first solve the "
-        "static equilibrium under the modal load that produces this tip displacement",
+    shape: Literal["static", "linear"] = Field(
+        default="static",
+        description="static: equilibrium under the mode's inertia load (released from rest it "
+        "excites no stiff axial or shear modes; any amplitude); linear: the mode's nodal values "
+        "scaled (linear theory)",
     )
 
 

@@ -1,0 +1,78 @@
+"""Command line of the beam solver: ``python -m beam_solver {run,modes} SCENE.yaml``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from peh_scene import SceneError, load_scene
+
+from .dynamics import NewtonError
+
+DESCRIPTION = """\
+Geometrically exact (Simo-Reissner) planar beam with a bimorph piezoelectric
+circuit. A scene without a 'time' section is solved statically under its tip
+loads in 'static.steps' increments; with 'time' it is integrated in time by the
+generalized-alpha method (tip loads, tip pulse, base excitation, initial mode).
+"""
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m beam_solver", description=DESCRIPTION)
+    sub = p.add_subparsers(dest="command", required=True)
+    run = sub.add_parser(
+        "run",
+        help="solve a structure-only scene and write DIR/beam.npz, DIR/vtk/beam.pvd, "
+        "DIR/summary.json",
+        description="Solve a structure-only scene. beam.npz holds t [nt], s [ns] (arc length "
+        "from the clamp), axial [ns], x, z, psi [nt, ns] at output.stations stations, and "
+        "voltage [nt] when the scene has a circuit. Static scenes: t is the load factor.",
+    )
+    run.add_argument("scene", help="scene YAML file")
+    run.add_argument("--out", required=True, help="output directory (created)")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    modes = sub.add_parser(
+        "modes",
+        help="print natural frequencies about the undeformed state as JSON",
+        description="Natural frequencies (Hz) of the clamped beam about its undeformed state. "
+        "With a circuit in the scene, the open-circuit frequencies are printed too.",
+    )
+    modes.add_argument("scene", help="scene YAML file")
+    modes.add_argument("--n", type=int, default=5, help="number of modes (default 5)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        scene = load_scene(args.scene)
+    except SceneError as exc:
+        for line in exc.problems:
+            print(f"{exc.source}: {line}", file=sys.stderr)
+        return 2
+    try:
+        if args.command == "modes":
+            from .modal import modes
+            from .model import BeamModel
+
+            model = BeamModel(scene)
+            out = {"frequencies_hz": modes(model, args.n).frequencies_hz.tolist()}
+            if model.electrode is not None:
+                oc = modes(model, args.n, open_circuit=True)
+                out["open_circuit_frequencies_hz"] = oc.frequencies_hz.tolist()
+            print(json.dumps(out))
+            return 0
+        from .run import run_scene, save_result
+
+        result = run_scene(scene, progress=not args.quiet)
+        paths = save_result(result, args.out)
+        print(json.dumps({k: str(v) for k, v in paths.items()}))
+        return 0
+    except (NewtonError, ValueError) as exc:
+        print(f"{args.scene}: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,245 @@
+"""Time stepping of the beam and its piezoelectric circuit, monolithic, generalized-alpha.
+
+The circuit (paper Eq. 6) is first order in the voltage phi. Written for the flux
+linkage lambda (phi = d lambda / dt) it becomes second order,
+
+    C_p lambda'' + lambda' / R + theta b . d' = 0,
+
+and the beam equation with the piezoelectric moment theta phi on the electrode ends,
+
+    M d'' + C d' + f(d) - theta b lambda' = g,
+
+so the pair (d, lambda) is one second-order system with a skew (gyroscopic)
+coupling in the damping matrix. It is integrated by the same generalized-alpha
+scheme at the same second order; its energy balance is exact:
+d/dt (kinetic + elastic + C_p phi^2 / 2) = g . d' - phi^2 / R. In one-way mode the
+moment term is dropped (the beam does not feel the circuit).
+
+``DynamicBeam`` keeps a committed state and computes trial steps from it, so a
+coupling driver can solve the same step many times with new loads (one call per
+coupling iteration) and commit once the step has converged.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import solve_banded
+
+from .assembly import BANDS, increment_ratio
+from .integrator import GeneralizedAlpha
+from .model import BeamModel
+
+__all__ = ["BeamState", "DynamicBeam", "NewtonError", "StepStats"]
+
+
+class NewtonError(RuntimeError):
+    """Newton's method did not converge; the message says where and what to try."""
+
+
+@dataclass(frozen=True)
+class BeamState:
+    """Everything needed to continue a run (also the checkpoint)."""
+
+    t: float
+    d: np.ndarray  # (n_dofs,) nodal (u, w, psi), m and rad
+    v: np.ndarray  # (n_dofs,) velocities
+    a: np.ndarray  # (n_dofs,) accelerations
+    f: np.ndarray  # (n_dofs,) internal force at d
+    g: np.ndarray  # (n_dofs,) external load at t
+    lam: float = 0.0  # flux linkage, V s
+    phi: float = 0.0  # voltage, V
+    dphi: float = 0.0  # dphi/dt, V/s
+    step: int = 0
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """Plain arrays for saving with numpy (``np.savez``)."""
+        scal = np.array([self.t, self.lam, self.phi, self.dphi, float(self.step)])
+        return {"d": self.d, "v": self.v, "a": self.a, "f": self.f, "g": self.g, "scalars": scal}
+
+    @classmethod
+    def from_arrays(cls, arr) -> BeamState:
+        t, lam, phi, dphi, step = (float(x) for x in arr["scalars"])
+        return cls(t, *(np.array(arr[k]) for k in "dvafg"), lam, phi, dphi, int(step))
+
+
+@dataclass
+class StepStats:
+    steps: int = 0
+    newton_iterations: int = 0
+    seconds_assembly: float = 0.0
+    seconds_solve: float = 0.0
+    last_iterations: int = 0
+    last_residual: float = 0.0
+    history: list[int] = field(default_factory=list)
+
+
+class DynamicBeam:
+    """A beam (with its circuit, when the scene has one) advanced in time."""
+
+    def __init__(self, model: BeamModel, rho_inf: float, tolerance: float, max_iterations: int):
+        self.model = model
+        self.scheme = GeneralizedAlpha(rho_inf)
+        self.tolerance = tolerance
+        self.max_iterations = max_iterations
+        self.stats = StepStats()
+        self.state: BeamState | None = None
+        self._trial: BeamState | None = None
+        el = model.electrode
+        self._circuit = el is not None
+        if el is not None:
+            self._b = el.b
+            self._theta = el.theta
+            self._Cp = el.C_p
+            self._G = 1.0 / el.R  # conductance
+            self._tw = 1.0 if el.two_way else 0.0
+
+    # ------------------------------------------------------------ life cycle
+    def start(self, t0: float, d0: np.ndarray, v0: np.ndarray, g0: np.ndarray) -> BeamState:
+        """Set the initial state; the acceleration follows from equilibrium at t0."""
+        m = self.model
+        d0 = np.array(d0, dtype=float)
+        v0 = np.array(v0, dtype=float)
+        d0[:3] = 0.0
+        v0[:3] = 0.0
+        f0, _ = m.internal(d0, with_tangent=False)
+        rhs = g0 - f0 - m.C @ v0
+        dphi0 = 0.0
+        if self._circuit:
+            # C_p phi' = -phi/R - theta b.v with phi(0) = 0
+            dphi0 = -self._theta * float(self._b @ v0) / self._Cp
+        a0 = np.zeros_like(d0)
+        ab = m.M_banded[:, 3:]
+        a0[3:] = solve_banded((BANDS, BANDS), ab, rhs[3:])
+        self.state = BeamState(t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, 0.0, dphi0, 0)
+        return self.state
+
+    def checkpoint(self) -> BeamState:
+        return self._require_state()
+
+    def restore(self, state: BeamState) -> None:
+        self.state = state
+        self._trial = None
+
+    def commit(self) -> BeamState:
+        """Accept the last trial step as the new committed state."""
+        if self._trial is None:
+            raise RuntimeError("commit() without a solved step: call solve_step() first")
+        self.state = self._trial
+        self._trial = None
+        self.stats.steps += 1
+        self.stats.history.append(self.stats.last_iterations)
+        return self.state
+
+    def advance(self, dt: float, g1: np.ndarray) -> BeamState:
+        """Solve one step and commit it."""
+        self.solve_step(dt, g1)
+        return self.commit()
+
+    def _require_state(self) -> BeamState:
+        if self.state is None:
+            raise RuntimeError("the beam has no state: call start() first")
+        return self.state
+
+    # --------------------------------------------------------------- one step
+    def solve_step(self, dt: float, g1: np.ndarray, guess: np.ndarray | None = None) -> BeamState:
+        """Trial state at t + dt under the external load ``g1`` (n_dofs,) at t + dt.
+
+        Always starts from the committed state, so it may be called again (a new
+        coupling iteration) with another load. ``guess`` is an optional start for
+        the displacements (e.g. the previous coupling iteration's result).
+        """
+        s0 = self._require_state()
+        m, sch = self.model, self.scheme
+        am, af = sch.alpha_m, sch.alpha_f
+        cm, cc, ck = sch.coefficients(dt)
+        g1 = np.asarray(g1, dtype=float)
+        g_alpha = (1.0 - af) * g1 + af * s0.g
+        d1 = sch.predict(dt, s0.d, s0.v) if guess is None else np.array(guess, dtype=float)
+        d1[:3] = 0.0
+        lam1 = sch.predict(dt, s0.lam, s0.phi)
+        free = slice(3, None)
+        for it in range(1, self.max_iterations + 1):
+            tic = _time.perf_counter()
+            v1, a1 = sch.kinematics(dt, s0.d, s0.v, s0.a, d1)
+            f1, k1 = m.internal(d1)
+            v_af = (1.0 - af) * v1 + af * s0.v
+            inertia = m.M @ ((1.0 - am) * a1 + am * s0.a)
+            damping = m.C @ v_af if m.has_damping else 0.0
+            elastic = (1.0 - af) * f1 + af * s0.f
+            r_mech = inertia + damping + elastic - g_alpha
+            ref = max(_norm(inertia[free]), _norm(elastic[free]), _norm(g_alpha[free]), 1e-30)
+            A = cm * m.M_banded + ck * k1
+            if m.has_damping:
+                A = A + cc * m.C_banded
+            A = A[:, 3:]
+            if self._circuit:
+                phi1, dphi1 = sch.kinematics(dt, s0.lam, s0.phi, s0.dphi, lam1)
+                phi_af = (1.0 - af) * phi1 + af * s0.phi
+                r_mech = r_mech - self._tw * self._theta * phi_af * self._b
+                charge_rate = self._Cp * ((1.0 - am) * dphi1 + am * s0.dphi)
+                coupling = self._theta * float(self._b @ v_af)
+                r_circ = charge_rate + self._G * phi_af + coupling
+                ref_circ = max(abs(charge_rate), abs(self._G * phi_af), abs(coupling), 1e-30)
+            toc = _time.perf_counter()
+            self.stats.seconds_assembly += toc - tic
+            res = _norm(r_mech[free]) / ref
+            if self._circuit:
+                res = max(res, abs(r_circ) / ref_circ)
+            if res <= self.tolerance:
+                it -= 1
+                break
+            if self._circuit:
+                p = -self._tw * cc * self._theta * self._b[free]
+                q = cc * self._theta * self._b[free]
+                s = cm * self._Cp + cc * self._G
+                rhs = np.stack([-r_mech[free], p], axis=1)
+                y = solve_banded((BANDS, BANDS), A, rhs, check_finite=False)
+                dlam = (-r_circ - q @ y[:, 0]) / (s - q @ y[:, 1])
+                dd = y[:, 0] - dlam * y[:, 1]
+                lam1 = lam1 + dlam
+            else:
+                dd = solve_banded((BANDS, BANDS), A, -r_mech[free], check_finite=False)
+            d1 = d1.copy()
+            d1[free] += dd
+            self.stats.seconds_solve += _time.perf_counter() - toc
+            self.stats.newton_iterations += 1
+            if increment_ratio(dd, d1[free], m.length) <= self.tolerance:
+                v1, a1 = sch.kinematics(dt, s0.d, s0.v, s0.a, d1)
+                f1, _ = m.internal(d1, with_tangent=False)
+                res = 0.0
+                break
+            if not np.all(np.isfinite(dd)):
+                raise NewtonError(
+                    f"step {s0.step + 1} (t = {s0.t + dt:.6g} s): the solution became NaN/inf "
+                    "in Newton's method. Try a smaller time.dt or smaller loads."
+                )
+        else:
+            raise NewtonError(
+                f"step {s0.step + 1} (t = {s0.t + dt:.6g} s): Newton did not converge in "
+                f"{self.max_iterations} iterations, relative residual {res:.3e} > "
+                f"{self.tolerance:.1e}. Try a smaller time.dt, more newton.max_iterations, "
+                "or check the loads for a sudden jump."
+            )
+        self.stats.last_iterations = it
+        self.stats.last_residual = res
+        phi1 = dphi1 = 0.0
+        if self._circuit:
+            phi1, dphi1 = sch.kinematics(dt, s0.lam, s0.phi, s0.dphi, lam1)
+        self._trial = BeamState(s0.t + dt, d1, v1, a1, f1, g1, lam1, phi1, dphi1, s0.step + 1)
+        return self._trial
+
+    # ----------------------------------------------------------- diagnostics
+    def energy(self, state: BeamState | None = None) -> dict[str, float]:
+        """Kinetic, elastic and electric energy of a state, J."""
+        s = state or self._require_state()
+        kinetic = 0.5 * float(s.v @ (self.model.M @ s.v))
+        elastic = self.model.strain_energy(s.d)
+        electric = 0.5 * self._Cp * s.phi**2 if self._circuit else 0.0
+        return {"kinetic": kinetic, "elastic": elastic, "electric": electric}
+
+
+def _norm(x: np.ndarray) -> float:
+    return float(np.sqrt(np.dot(x, x)))

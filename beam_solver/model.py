@@ -1,0 +1,156 @@
+"""The discrete beam: mesh, section, constant matrices and the electrode operator.
+
+``BeamModel`` holds everything that does not change during a run. The internal
+force and tangent depend on the theory chosen in the scene: ``geometrically_exact``
+(Simo-Reissner, any rotation) or ``linear`` (small displacements and rotations,
+constant stiffness). Mass is consistent and constant: in the plane, rotary inertia
+rhoI psi'' is linear in psi, so the geometrically exact inertia needs no update.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from peh_scene import Scene
+
+from .assembly import Assembler
+from .element import ElementSet, linear_stiffness, strains, tangent
+from .section import SectionProperties, laminate
+
+__all__ = ["BeamModel", "Electrode"]
+
+_CONSISTENT = np.array([[2.0, 1.0], [1.0, 2.0]]) / 6.0
+
+
+@dataclass(frozen=True)
+class Electrode:
+    """Electrode on [s1, s2] (arc length from the clamp) and its circuit."""
+
+    s1: float
+    s2: float
+    b: np.ndarray  # (n_dofs,) delta psi = b . d = psi(s2) - psi(s1)
+    theta: float  # N m / V
+    C_p: float  # F, capacitance of the covered length
+    R: float  # Ohm
+    two_way: bool
+
+
+class BeamModel:
+    """Mesh, section and constant operators of the scene's beam."""
+
+    def __init__(self, scene: Scene):
+        beam = scene.beam
+        self.scene = scene
+        self.section: SectionProperties = laminate(beam)
+        self.length = beam.length
+        self.geometrically_exact = beam.theory == "geometrically_exact"
+        ne = beam.elements
+        self.s_nodes = np.linspace(0.0, beam.length, ne + 1)
+        axis = np.array(beam.axis)
+        self.axis = axis
+        self.normal = np.array([-axis[1], axis[0]])
+        X = np.asarray(beam.clamp)[None, :] + self.s_nodes[:, None] * axis[None, :]
+        self.elements = ElementSet(X=X, h=np.diff(self.s_nodes), direction=beam.direction)
+        self.asm = Assembler(ne + 1)
+        self.n_nodes = ne + 1
+        self.n_dofs = self.asm.n_dofs
+        self.free = np.arange(3, self.n_dofs)  # the clamp's DOFs 0, 1, 2 are fixed
+
+        self._K0e = linear_stiffness(self.elements, self.section)
+        self._Me = self._element_mass()
+        self.M = self.asm.sparse(self._Me)
+        self.M_banded = self.asm.banded(self._Me)
+        self.K0 = self.asm.sparse(self._K0e)
+        self.K0_banded = self.asm.banded(self._K0e)
+        damp = beam.damping
+        self.rayleigh = (damp.alpha, damp.beta)
+        self.has_damping = damp.alpha > 0.0 or damp.beta > 0.0
+        self.C = damp.alpha * self.M + damp.beta * self.K0
+        self.C_banded = damp.alpha * self.M_banded + damp.beta * self.K0_banded
+        # rigid transverse translation of every node: base excitation load -M r a_b
+        r = np.zeros(self.n_dofs)
+        r[0::3], r[1::3] = self.normal
+        self.M_transverse = self.M @ r
+        self.electrode = self._electrode()
+
+    # ------------------------------------------------------------------ set-up
+    def _element_mass(self) -> np.ndarray:
+        h = self.elements.h
+        me = np.zeros((h.size, 6, 6))
+        for k, mass in enumerate((self.section.rhoA, self.section.rhoA, self.section.rhoI)):
+            block = mass * h[:, None, None] * _CONSISTENT
+            me[:, k::3, k::3] = block
+        return me
+
+    def _electrode(self) -> Electrode | None:
+        circuit = self.scene.circuit
+        if circuit is None:
+            return None
+        origin = self.scene.beam.axial_origin
+        s1, s2 = (min(max(x - origin, 0.0), self.length) for x in circuit.electrode)
+        b = self.rotation_sampler(np.array([s2])) - self.rotation_sampler(np.array([s1]))
+        return Electrode(
+            s1=s1,
+            s2=s2,
+            b=np.asarray(b.todense()).ravel(),
+            theta=self.section.theta,
+            C_p=self.section.capacitance_per_length * (s2 - s1),
+            R=circuit.resistance,
+            two_way=circuit.coupling == "two_way",
+        )
+
+    # --------------------------------------------------------------- operators
+    def internal(self, d: np.ndarray, with_tangent: bool = True):
+        """Internal force (n_dofs,) and banded tangent at global DOFs ``d`` (n_dofs,).
+
+        Returns ``(f, K_banded)``; ``K_banded`` is None when ``with_tangent`` is False.
+        """
+        if not self.geometrically_exact:
+            f = self.K0 @ d
+            return f, (self.K0_banded if with_tangent else None)
+        nodal = d.reshape(-1, 3)
+        fe, ke = tangent(self.elements, self.section, nodal)
+        f = self.asm.vector(fe)
+        return f, (self.asm.banded(ke) if with_tangent else None)
+
+    def strain_energy(self, d: np.ndarray) -> float:
+        """Elastic energy, J: sum over elements of h (EA G1^2 + GA G2^2 + EI k^2) / 2."""
+        if not self.geometrically_exact:
+            return 0.5 * float(d @ (self.K0 @ d))
+        e = strains(self.elements, d.reshape(-1, 3))
+        sec = self.section
+        dens = sec.EA * e.gamma1**2 + sec.GA * e.gamma2**2 + sec.EI * e.kappa**2
+        return 0.5 * float(np.sum(self.elements.h * dens))
+
+    def nodal_load(self, node_forces: np.ndarray) -> np.ndarray:
+        """Global load vector from nodal (Fx, Fz, M) of shape (n_nodes, 3)."""
+        return np.asarray(node_forces, dtype=float).reshape(-1)
+
+    def tip_load(self, force: tuple[float, float], moment: float) -> np.ndarray:
+        f = np.zeros(self.n_dofs)
+        f[-3:] = (force[0], force[1], moment)
+        return f
+
+    def rotation_sampler(self, s: np.ndarray) -> sp.csr_matrix:
+        """Sparse (len(s), n_dofs) matrix: psi at arc lengths ``s`` (linear between nodes)."""
+        return self._sampler(s, component=2)
+
+    def sampler(self, s: np.ndarray) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+        """Samplers of (u, w, psi) at arc lengths ``s``."""
+        return tuple(self._sampler(s, k) for k in range(3))
+
+    def _sampler(self, s: np.ndarray, component: int) -> sp.csr_matrix:
+        s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
+        e = np.clip(np.searchsorted(self.s_nodes, s, side="right") - 1, 0, self.n_nodes - 2)
+        xi = (s - self.s_nodes[e]) / (self.s_nodes[e + 1] - self.s_nodes[e])
+        rows = np.repeat(np.arange(s.size), 2)
+        cols = np.stack([3 * e + component, 3 * (e + 1) + component], axis=1).ravel()
+        vals = np.stack([1.0 - xi, xi], axis=1).ravel()
+        return sp.csr_matrix((vals, (rows, cols)), shape=(s.size, self.n_dofs))
+
+    def positions(self, d: np.ndarray) -> np.ndarray:
+        """Current nodal positions (n_nodes, 2), m."""
+        return self.elements.X + d.reshape(-1, 3)[:, :2]
