@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg.lapack import dgbsv
 
-__all__ = ["Assembler", "BANDS"]
+__all__ = ["Assembler", "BANDS", "solve_banded", "increment_ratio"]
 
 BANDS = 5  # sub- and super-diagonals of every global matrix
 
@@ -73,3 +74,18 @@ def increment_ratio(dd: np.ndarray, d: np.ndarray, length: float) -> float:
     trans = np.max(np.abs(dd[:, :2])) / max(np.max(np.abs(d[:, :2])), 1e-12 * length)
     rot = np.max(np.abs(dd[:, 2])) / max(np.max(np.abs(d[:, 2])), 1e-12)
     return float(max(trans, rot))
+
+
+def solve_banded(ab: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve A x = rhs for A in banded storage (2*BANDS+1, n), rhs (n,) or (n, k).
+
+    LAPACK gbsv called directly: scipy.linalg.solve_banded adds checks and copies
+    that cost as much as the factorisation at the sizes of a beam (n < 2000).
+    """
+    n = ab.shape[1]
+    work = np.empty((3 * BANDS + 1, n), order="F")
+    work[BANDS:] = ab
+    _, _, x, info = dgbsv(BANDS, BANDS, work, rhs, overwrite_ab=1, overwrite_b=0)
+    if info > 0:
+        raise np.linalg.LinAlgError(f"singular tangent matrix (zero pivot at DOF {info})")
+    return x

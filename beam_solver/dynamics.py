@@ -26,9 +26,8 @@ import time as _time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import solve_banded
 
-from .assembly import BANDS, increment_ratio
+from .assembly import increment_ratio, solve_banded
 from .integrator import GeneralizedAlpha
 from .model import BeamModel
 
@@ -112,7 +111,7 @@ class DynamicBeam:
             dphi0 = -self._theta * float(self._b @ v0) / self._Cp
         a0 = np.zeros_like(d0)
         ab = m.M_banded[:, 3:]
-        a0[3:] = solve_banded((BANDS, BANDS), ab, rhs[3:])
+        a0[3:] = solve_banded(ab, rhs[3:])
         self.state = BeamState(t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, 0.0, dphi0, 0)
         return self.state
 
@@ -196,17 +195,19 @@ class DynamicBeam:
                 q = cc * self._theta * self._b[free]
                 s = cm * self._Cp + cc * self._G
                 rhs = np.stack([-r_mech[free], p], axis=1)
-                y = solve_banded((BANDS, BANDS), A, rhs, check_finite=False)
+                y = solve_banded(A, rhs)
                 dlam = (-r_circ - q @ y[:, 0]) / (s - q @ y[:, 1])
                 dd = y[:, 0] - dlam * y[:, 1]
                 lam1 = lam1 + dlam
             else:
-                dd = solve_banded((BANDS, BANDS), A, -r_mech[free], check_finite=False)
+                dd = solve_banded(A, -r_mech[free])
             d1 = d1.copy()
             d1[free] += dd
             self.stats.seconds_solve += _time.perf_counter() - toc
             self.stats.newton_iterations += 1
-            if increment_ratio(dd, d1[free], m.length) <= self.tolerance:
+            # the linear theory is a linear problem: one solve is exact
+            small = increment_ratio(dd, d1[free], m.length) <= self.tolerance
+            if small or not m.geometrically_exact:
                 v1, a1 = sch.kinematics(dt, s0.d, s0.v, s0.a, d1)
                 f1, _ = m.internal(d1, with_tangent=False)
                 res = 0.0

@@ -27,12 +27,6 @@ from .section import SectionProperties
 
 __all__ = ["ElementSet", "Strains", "strains", "internal_forces", "tangent", "linear_stiffness"]
 
-# d(theta_mid)/dq: the midpoint rotation is the mean of the nodal rotations.
-_DTHETA = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.5])
-# d(kappa)/dq times h.
-_DKAPPA = np.array([0.0, 0.0, -1.0, 0.0, 0.0, 1.0])
-
-
 @dataclass(frozen=True)
 class ElementSet:
     """Reference geometry of a straight mesh: node positions and element lengths."""
@@ -62,78 +56,82 @@ def strains(el: ElementSet, d: np.ndarray) -> Strains:
     # r' = t0 + u' with t0 the undeformed axis; strains are formed without the
     # cancellation of (t0 + u').t - 1 so that tiny loads keep full precision:
     # t0.t = cos(psi), t0.n = -sin(psi), cos(psi) - 1 = -2 sin^2(psi / 2).
-    du = (d[1:, :2] - d[:-1, :2]) / el.h[:, None]
+    dux = (d[1:, 0] - d[:-1, 0]) / el.h
+    duz = (d[1:, 1] - d[:-1, 1]) / el.h
     psi = 0.5 * (d[1:, 2] + d[:-1, 2])
     beta = el.direction + psi
     c, s = np.cos(beta), np.sin(beta)
+    gamma1 = -2.0 * np.sin(0.5 * psi) ** 2 + dux * c + duz * s
+    gamma2 = -np.sin(psi) - dux * s + duz * c
+    kappa = (d[1:, 2] - d[:-1, 2]) / el.h
     t = np.stack([c, s], axis=1)
     n = np.stack([-s, c], axis=1)
-    gamma1 = -2.0 * np.sin(0.5 * psi) ** 2 + np.einsum("ei,ei->e", du, t)
-    gamma2 = -np.sin(psi) + np.einsum("ei,ei->e", du, n)
-    kappa = (d[1:, 2] - d[:-1, 2]) / el.h
     return Strains(gamma1, gamma2, kappa, t, n, 1.0 + gamma1, gamma2)
 
 
-def _position_gradient(vec: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """d(r' . vec)/dq for every element: (ne, 6) = (-vec/h, 0, vec/h, 0)."""
-    g = np.zeros((h.size, 6))
-    g[:, 0:2] = -vec / h[:, None]
-    g[:, 3:5] = vec / h[:, None]
-    return g
+def _strain_operator(el: ElementSet, e: Strains) -> np.ndarray:
+    """B (ne, 3, 6): rows d(Gamma1)/dq, d(Gamma2)/dq, d(kappa)/dq.
+
+    dGamma1 = dr'.t + (r'.n) dtheta,  dGamma2 = dr'.n - (r'.t) dtheta,
+    with dr' = (dr2 - dr1) / h and dtheta = (dpsi1 + dpsi2) / 2.
+    """
+    ih = 1.0 / el.h
+    c, s = e.t[:, 0] * ih, e.t[:, 1] * ih
+    B = np.zeros((el.h.size, 3, 6))
+    B[:, 0, 0], B[:, 0, 1], B[:, 0, 3], B[:, 0, 4] = -c, -s, c, s
+    B[:, 0, 2] = B[:, 0, 5] = 0.5 * e.rho2
+    B[:, 1, 0], B[:, 1, 1], B[:, 1, 3], B[:, 1, 4] = s, -c, -s, c
+    B[:, 1, 2] = B[:, 1, 5] = -0.5 * e.rho1
+    B[:, 2, 2], B[:, 2, 5] = -ih, ih
+    return B
 
 
-def _strain_operators(el: ElementSet, e: Strains) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """B rows: d(Gamma1)/dq, d(Gamma2)/dq, d(kappa)/dq, each (ne, 6)."""
-    gt = _position_gradient(e.t, el.h)
-    gn = _position_gradient(e.n, el.h)
-    b1 = gt + e.rho2[:, None] * _DTHETA  # dGamma1 = dr'.t + (r'.n) dtheta
-    b2 = gn - e.rho1[:, None] * _DTHETA  # dGamma2 = dr'.n - (r'.t) dtheta
-    b3 = np.broadcast_to(_DKAPPA / el.h[:, None], gt.shape)
-    return b1, b2, b3
+def _resultants(sec: SectionProperties, e: Strains) -> np.ndarray:
+    """(N, V, M) per element, (ne, 3)."""
+    return np.stack([sec.EA * e.gamma1, sec.GA * e.gamma2, sec.EI * e.kappa], axis=1)
 
 
 def internal_forces(el: ElementSet, sec: SectionProperties, d: np.ndarray) -> np.ndarray:
-    """Element internal force vectors (ne, 6): h (N B1 + V B2 + M B3)."""
+    """Element internal force vectors (ne, 6): h B^T (N, V, M)."""
     e = strains(el, d)
-    b1, b2, b3 = _strain_operators(el, e)
-    N = sec.EA * e.gamma1
-    V = sec.GA * e.gamma2
-    M = sec.EI * e.kappa
-    return el.h[:, None] * (N[:, None] * b1 + V[:, None] * b2 + M[:, None] * b3)
+    B = _strain_operator(el, e)
+    S = _resultants(sec, e)
+    return el.h[:, None] * np.matmul(S[:, None, :], B)[:, 0, :]
 
 
 def tangent(el: ElementSet, sec: SectionProperties, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Element internal forces (ne, 6) and consistent tangent matrices (ne, 6, 6)."""
+    """Element internal forces (ne, 6) and consistent tangent matrices (ne, 6, 6).
+
+    K = h (B^T D B + G) with D = diag(EA, GA, EI) and the geometric part from the
+    second variations of the strains (t and n turn with theta):
+        D(dGamma1) = dr'.n Dth + Dr'.n dth - rho1 dth Dth
+        D(dGamma2) = -dr'.t Dth - Dr'.t dth - rho2 dth Dth
+    so G = w (x) dth + dth (x) w - (N rho1 + V rho2) dth (x) dth, w = N dr'.n/dq - V dr'.t/dq.
+    """
     e = strains(el, d)
-    b1, b2, b3 = _strain_operators(el, e)
-    N = sec.EA * e.gamma1
-    V = sec.GA * e.gamma2
-    M = sec.EI * e.kappa
+    B = _strain_operator(el, e)
+    S = _resultants(sec, e)
     h = el.h
-    f = h[:, None] * (N[:, None] * b1 + V[:, None] * b2 + M[:, None] * b3)
-    material = (
-        sec.EA * np.einsum("ei,ej->eij", b1, b1)
-        + sec.GA * np.einsum("ei,ej->eij", b2, b2)
-        + sec.EI * np.einsum("ei,ej->eij", b3, b3)
-    )
-    # Second variations of the strains (the rotation of t and n with theta):
-    #   D(dGamma1) = dr'.n Dth + Dr'.n dth - rho1 dth Dth
-    #   D(dGamma2) = -dr'.t Dth - Dr'.t dth - rho2 dth Dth
-    gt = _position_gradient(e.t, h)
-    gn = _position_gradient(e.n, h)
-    tt = np.outer(_DTHETA, _DTHETA)
-    g1 = (
-        np.einsum("ei,j->eij", gn, _DTHETA)
-        + np.einsum("i,ej->eij", _DTHETA, gn)
-        - e.rho1[:, None, None] * tt
-    )
-    g2 = (
-        -np.einsum("ei,j->eij", gt, _DTHETA)
-        - np.einsum("i,ej->eij", _DTHETA, gt)
-        - e.rho2[:, None, None] * tt
-    )
-    geometric = N[:, None, None] * g1 + V[:, None, None] * g2
-    return f, h[:, None, None] * (material + geometric)
+    f = h[:, None] * np.matmul(S[:, None, :], B)[:, 0, :]
+    stiff = np.array([sec.EA, sec.GA, sec.EI])
+    K = np.matmul(B.transpose(0, 2, 1) * stiff[None, None, :], B)
+    N, V = S[:, 0], S[:, 1]
+    ih = 1.0 / h
+    # w has translation entries only: N n/h - V t/h (with signs for nodes 1 and 2)
+    wx = (-N * e.n[:, 0] + V * e.t[:, 0]) * ih
+    wz = (-N * e.n[:, 1] + V * e.t[:, 1]) * ih
+    w = np.zeros((h.size, 6))
+    w[:, 0], w[:, 1], w[:, 3], w[:, 4] = wx, wz, -wx, -wz
+    # dth has 0.5 at the two rotation DOFs (2 and 5)
+    for j in (2, 5):
+        K[:, :, j] += 0.5 * w
+        K[:, j, :] += 0.5 * w
+    corner = -0.25 * (N * e.rho1 + V * e.rho2)
+    K[:, 2, 2] += corner
+    K[:, 2, 5] += corner
+    K[:, 5, 2] += corner
+    K[:, 5, 5] += corner
+    return f, h[:, None, None] * K
 
 
 def linear_stiffness(el: ElementSet, sec: SectionProperties) -> np.ndarray:

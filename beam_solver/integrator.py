@@ -50,12 +50,14 @@ class GeneralizedAlpha:
         return v1, a1
 
     def predict(self, dt, d0, v0):
-        """Displacement at n+1 for the velocity held constant (Newton's start).
+        """Newton's start for d_{n+1}: the last converged displacement.
 
-        Not the constant-acceleration guess: stiff axial modes can carry large
-        accelerations that would throw Newton's start far from the solution.
+        Extrapolating with v_n (or a_n) is worse here: the shear-rotation modes of a
+        thin laminate (rotary inertia 1e-7 kg m) reach MHz, and the small part of
+        them that generalized-alpha leaves carries velocities that throw an
+        extrapolated start far from the solution.
         """
-        return d0 + dt * v0
+        return d0 + 0.0 * dt * v0
 
     def coefficients(self, dt) -> tuple[float, float, float]:
         """(c_m, c_c, c_k): d(residual)/d(d_{n+1}) = c_m M + c_c C + c_k K."""

@@ -164,7 +164,8 @@ def run_scene(scene: Scene, progress: bool = True) -> BeamResult:
         raise ValueError(
             "fluid: this scene has a fluid section; run it with 'python -m beam_solver fsi'"
         )
-    return run_dynamic(scene, progress) if scene.analysis == "dynamic" else run_static(scene, progress)
+    runner = run_dynamic if scene.analysis == "dynamic" else run_static
+    return runner(scene, progress)
 
 
 def save_result(result: BeamResult, out_dir: Path) -> dict[str, Path]:

@@ -8,9 +8,8 @@ the output resolution, not a robustness knob.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_banded
 
-from .assembly import BANDS, increment_ratio
+from .assembly import increment_ratio, solve_banded
 from .dynamics import NewtonError
 from .model import BeamModel
 
@@ -30,10 +29,12 @@ def _newton(model, d, g, tolerance, max_iterations):
         res = float(np.linalg.norm(r[3:])) / ref
         if res <= tolerance:
             return d, it - 1
-        dd = solve_banded((BANDS, BANDS), kb[:, 3:], -r[3:], check_finite=False)
+        dd = solve_banded(kb[:, 3:], -r[3:])
         if not np.all(np.isfinite(dd)):
             return None, np.inf
         d[3:] += dd
+        if not model.geometrically_exact:  # linear theory: one solve is exact
+            return d, it
         if increment_ratio(dd, d[3:], model.length) <= tolerance:
             return d, it
     return None, res

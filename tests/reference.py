@@ -1,0 +1,74 @@
+"""Closed-form and published reference solutions the solvers are checked against."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import ellipeinc, ellipkinc
+
+# Roots of 1 + cos(l) cosh(l) = 0: clamped-free Euler-Bernoulli beam.
+CANTILEVER_LAMBDA = np.array([1.8751, 4.6941, 7.8548, 10.9955, 14.1372])
+
+
+def cantilever_lambda(n: int) -> np.ndarray:
+    guess = (np.arange(1, n + 1) - 0.5) * np.pi
+    return np.array(
+        [brentq(lambda x: 1 + np.cos(x) * np.cosh(x), g - 1.0, g + 1.0) for g in guess]
+    )
+
+
+def cantilever_modes(L: float, m: float, n: int):
+    """Mass-normalised EB cantilever modes: (lambda, phi(x), phi'(x), sigma_r = m int phi)."""
+    lam = cantilever_lambda(n)
+    sig = (np.sinh(lam) - np.sin(lam)) / (np.cosh(lam) + np.cos(lam))
+    scale = 1.0 / np.sqrt(m * L)
+
+    def phi(x):
+        a = np.outer(x / L, lam)
+        return scale * (np.cosh(a) - np.cos(a) - sig * (np.sinh(a) - np.sin(a)))
+
+    def dphi(x):
+        a = np.outer(x / L, lam)
+        return scale * lam / L * (np.sinh(a) + np.sin(a) - sig * (np.cosh(a) - np.cos(a)))
+
+    forcing = m * scale * L * 2.0 * sig / lam  # m * integral of phi over [0, L]
+    return lam, phi, dphi, forcing
+
+
+def elastica_tip(alpha: float) -> tuple[float, float, float]:
+    """Cantilever with a transverse dead tip load, alpha = P L^2 / EI (Bisshopp & Drucker 1945).
+
+    Returns (horizontal shortening / L, vertical deflection / L, tip rotation), from
+    sqrt(alpha) = K(k) - F(phi1, k), k^2 = (1 + sin theta0) / 2, sin phi1 = 1 / (k sqrt 2).
+    """
+
+    def equation(theta0):
+        k = np.sqrt(0.5 * (1.0 + np.sin(theta0)))
+        phi1 = np.arcsin(1.0 / (k * np.sqrt(2.0)))
+        return ellipkinc(np.pi / 2, k * k) - ellipkinc(phi1, k * k) - np.sqrt(alpha)
+
+    theta0 = brentq(equation, 1e-9, np.pi / 2 - 1e-12)
+    k = np.sqrt(0.5 * (1.0 + np.sin(theta0)))
+    phi1 = np.arcsin(1.0 / (k * np.sqrt(2.0)))
+    m = k * k
+    delta = 1.0 - 2.0 * (ellipeinc(np.pi / 2, m) - ellipeinc(phi1, m)) / np.sqrt(alpha)
+    x_tip = np.sqrt(2.0 * np.sin(theta0) / alpha)
+    return 1.0 - x_tip, delta, theta0
+
+
+def erturk_inman_voltage(omega, R, L, m, EI, theta, Cp, zeta, n_modes=10, x1=0.0, x2=None):
+    """Complex voltage per unit base acceleration of a bimorph cantilever (Erturk & Inman 2009).
+
+    Multi-mode closed form for mass-normalised modes phi_r, base acceleration a e^{i w t}:
+    eta_r'' + 2 zeta_r w_r eta_r' + w_r^2 eta_r - chi_r v = -sigma_r a,
+    Cp v' + v / R + sum chi_r eta_r' = 0, chi_r = theta (phi_r'(x2) - phi_r'(x1)).
+    ``zeta`` is a callable of the natural frequency (modal damping ratio).
+    """
+    x2 = L if x2 is None else x2
+    lam, _, dphi, sigma = cantilever_modes(L, m, n_modes)
+    wr = lam**2 * np.sqrt(EI / (m * L**4))
+    chi = theta * (dphi(np.array([x2]))[0] - dphi(np.array([x1]))[0])
+    D = wr**2 - omega**2 + 2j * zeta(wr) * wr * omega
+    num = 1j * omega * np.sum(chi * sigma / D)
+    den = 1j * omega * Cp + 1.0 / R + 1j * omega * np.sum(chi**2 / D)
+    return num / den

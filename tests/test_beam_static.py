@@ -1,0 +1,76 @@
+"""Static verification: small-load cantilever, roll-up under an end moment, elastica."""
+
+import numpy as np
+import pytest
+from reference import elastica_tip
+
+from beam_solver import BeamModel, solve_static
+
+
+@pytest.mark.parametrize("theory", ["geometrically_exact", "linear"])
+def test_small_tip_force_matches_timoshenko(scene, theory):
+    # slenderness L/h = 0.58 / 5e-4 = 1160: the shear term is 1e-6 of the bending term,
+    # so this also shows the element does not lock
+    model = BeamModel(scene(beam={"elements": 116, "theory": theory}))
+    sec = model.section
+    P = 1e-4
+    _, path, _ = solve_static(model, model.tip_load((0.0, P), 0.0), 1)
+    exact = P * model.length**3 / (3 * sec.EI) + P * model.length / sec.GA
+    assert path[-1][-2] == pytest.approx(exact, rel=1e-4)
+
+
+def test_small_tip_force_converges_at_second_order(scene):
+    errors = []
+    for ne in (8, 16, 32):
+        model = BeamModel(scene(beam={"elements": ne}))
+        sec = model.section
+        P = 1e-4
+        _, path, _ = solve_static(model, model.tip_load((0.0, P), 0.0), 1)
+        exact = P * model.length**3 / (3 * sec.EI) + P * model.length / sec.GA
+        errors.append(abs(path[-1][-2] - exact) / exact)
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(rates - 2.0) < 0.1), rates
+
+
+@pytest.mark.parametrize("elements", [10, 116])
+def test_roll_up_into_a_full_circle(scene, elements):
+    model = BeamModel(scene(beam={"elements": elements, "direction": 0.3}))
+    M = 2 * np.pi * model.section.EI / model.length
+    _, path, _ = solve_static(model, model.tip_load((0.0, 0.0), M), 20)
+    tip = model.positions(path[-1])[-1]
+    assert np.linalg.norm(tip - model.elements.X[0]) < 1e-9 * model.length
+    assert path[-1][-1] == pytest.approx(2 * np.pi, rel=1e-10)
+    # halfway: a half circle, tip at distance 2 R = 2 L / pi from the clamp, psi = pi
+    half = path[9]
+    assert half[-1] == pytest.approx(np.pi, rel=1e-10)
+    chord = np.linalg.norm(model.positions(half)[-1] - model.elements.X[0])
+    polygon = model.length / elements / np.sin(np.pi / (2 * elements))  # inscribed polygon
+    assert chord == pytest.approx(polygon, rel=1e-9)
+    assert chord == pytest.approx(2 * model.length / np.pi, rel=2 / elements**2)
+
+
+# Mattiasson (1981), Table 1: cantilever under a transverse dead tip load P,
+# alpha = P L^2 / EI: (horizontal shortening / L, vertical deflection / L, tip rotation)
+MATTIASSON = {1.0: (0.05643, 0.30172, 0.46135), 10.0: (0.55500, 0.81061, 1.43029)}
+
+
+@pytest.mark.parametrize("alpha", sorted(MATTIASSON))
+def test_large_deflection_elastica(scene, alpha):
+    model = BeamModel(scene(beam={"elements": 116}))
+    L = model.length
+    P = alpha * model.section.EI / L**2
+    _, path, _ = solve_static(model, model.tip_load((0.0, P), 0.0), 20)
+    d = path[-1]
+    got = (-d[-3] / L, d[-2] / L, d[-1])
+    assert got == pytest.approx(MATTIASSON[alpha], abs=2e-5)
+    # discretisation error of 116 elements is about 2e-5 in the tip rotation at alpha = 10
+    assert got == pytest.approx(elastica_tip(alpha), abs=5e-5)
+
+
+def test_linear_theory_is_linear(scene):
+    model = BeamModel(scene(beam={"elements": 20, "theory": "linear"}))
+    P = 0.5 * model.section.EI / model.length**2
+    _, path, iters = solve_static(model, model.tip_load((0.0, P), 0.0), 2)
+    # round-off amplified by cond(K) ~ EA L^2 / EI ~ 1e8 limits the agreement to ~1e-8
+    np.testing.assert_allclose(path[1], 2 * path[0], rtol=1e-7, atol=1e-10 * np.abs(path).max())
+    assert max(iters) == 1

@@ -1,0 +1,59 @@
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from peh_scene import SceneError, load_scene, parse_scene
+
+
+def test_defaults_are_the_papers_flag():
+    sc = parse_scene({})
+    assert sc.beam.length == 0.58
+    assert sc.beam.clamp == (0.12, 0.3)
+    assert sc.beam.layers.piezo.e31 == -12.54
+    assert sc.analysis == "static"
+
+
+@pytest.mark.parametrize(
+    "data, field",
+    [
+        ({"beam": {"lenght": 0.5}}, "beam.lenght: unknown key (did you mean 'length'?)"),
+        ({"beam": {"elements": "many"}}, "beam.elements"),
+        ({"beam": {"layers": {"substrate": {"E": 1, "nu": 0.3, "rho": 1, "thickness": -1}}}},
+         "beam.layers.substrate.thickness"),
+        ({"circuit": {"electrode": [0.5, 0.3]}}, "circuit: electrode ends must satisfy x1 < x2"),
+        ({"circuit": {"electrode": [0.1, 0.5]}}, "circuit.electrode: [0.1, 0.5] lies outside"),
+        ({"time": {"dt": float("nan"), "end": 1.0}}, "time.dt: Input should be a finite number"),
+        ({"loads": {"base_acceleration": {"amplitude": 1, "frequency": 2}}}, "time:"),
+    ],
+)
+def test_bad_scene_names_the_field(data, field):
+    with pytest.raises(SceneError) as err:
+        parse_scene(data)
+    assert any(field in line for line in err.value.problems), err.value.problems
+
+
+def test_every_problem_is_reported_once(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump({"beam": {"lenght": 1, "elements": -2, "width": 0}}))
+    with pytest.raises(SceneError) as err:
+        load_scene(path)
+    assert len(err.value.problems) == 3
+
+
+def test_cli_refuses_a_bad_scene_and_writes_nothing(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("beam: {elements: 0}\ncircuit: {electrode: [0.7, 0.12]}\n")
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [sys.executable, "-m", "beam_solver", "run", str(path), "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 2
+    assert any("beam.elements" in line for line in lines)
+    assert any("circuit" in line and "x1 < x2" in line for line in lines)
+    assert not out.exists()
