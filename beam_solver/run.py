@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -17,75 +16,12 @@ from .initial import initial_displacement
 from .loads import SceneLoads
 from .model import BeamModel
 from .output import write_json, write_npz, write_vtk_series
+from .record import BeamResult, Recorder
 from .static import solve_static
 
 __all__ = ["BeamResult", "run_scene", "save_result"]
 
 VTK_FRAMES_DEFAULT = 50
-
-
-@dataclass
-class BeamResult:
-    """Recorded history of a run at the output stations."""
-
-    t: np.ndarray  # (nt,) s (static: load factor)
-    s: np.ndarray  # (ns,) arc length from the clamp, m
-    axial: np.ndarray  # (ns,) axial coordinate on the undeformed axis, m
-    x: np.ndarray  # (nt, ns) current x, m
-    z: np.ndarray  # (nt, ns) current z, m
-    psi: np.ndarray  # (nt, ns) cross-section rotation, rad
-    voltage: np.ndarray | None  # (nt,) V
-    summary: dict = field(default_factory=dict)
-    scene: Scene | None = None
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        out = {"t": self.t, "s": self.s, "axial": self.axial, "x": self.x, "z": self.z}
-        out["psi"] = self.psi
-        sc = self.scene
-        if sc is not None and sc.beam.layers.piezo is not None:
-            from .section import laminate
-
-            sec = laminate(sc.beam)
-            out["theta"] = np.array(sec.theta)
-            out["capacitance_per_length"] = np.array(sec.capacitance_per_length)
-        if self.voltage is not None:
-            out["voltage"] = self.voltage
-            out["resistance"] = np.array(sc.circuit.resistance)
-            out["electrode"] = np.array(sc.circuit.electrode)
-        return out
-
-
-class _Recorder:
-    """Nodal DOFs at the recorded steps, mapped to the stations once at the end."""
-
-    def __init__(self, model: BeamModel, stations: int, capacity: int):
-        self.model = model
-        self.s = np.linspace(0.0, model.length, stations)
-        self.d = np.empty((capacity, model.n_dofs))
-        self.t = np.empty(capacity)
-        self.phi = np.empty(capacity)
-        self.n = 0
-
-    def add(self, t: float, d: np.ndarray, phi: float) -> None:
-        self.t[self.n] = t
-        self.d[self.n] = d
-        self.phi[self.n] = phi
-        self.n += 1
-
-    def result(self, scene: Scene, with_voltage: bool, summary: dict) -> BeamResult:
-        m = self.model
-        d = self.d[: self.n]
-        su, sw, spsi = m.sampler(self.s)
-        X = m.elements.X
-        # station reference positions by the same linear interpolation as the DOFs
-        x_ref = X[0, 0] + self.s * m.axis[0]
-        z_ref = X[0, 1] + self.s * m.axis[1]
-        x = x_ref[None, :] + (su @ d.T).T
-        z = z_ref[None, :] + (sw @ d.T).T
-        psi = (spsi @ d.T).T
-        axial = scene.beam.axial_origin + self.s
-        volt = self.phi[: self.n].copy() if with_voltage else None
-        return BeamResult(self.t[: self.n].copy(), self.s, axial, x, z, psi, volt, summary, scene)
 
 
 def _progress(total: int, desc: str, enabled: bool):
@@ -106,7 +42,7 @@ def run_static(scene: Scene, progress: bool = True) -> BeamResult:
             max_iterations=scene.newton.max_iterations,
             progress=bar,
         )
-    rec = _Recorder(model, scene.output.stations, steps)
+    rec = Recorder(model, scene.output.stations, steps)
     for lf, d in zip(factors, path, strict=True):
         rec.add(lf, d, 0.0)
     summary = {
@@ -129,7 +65,7 @@ def run_dynamic(scene: Scene, progress: bool = True) -> BeamResult:
         d0 = initial_displacement(model, scene.initial)
     state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
     every = scene.output.every
-    rec = _Recorder(model, scene.output.stations, n_steps // every + 1)
+    rec = Recorder(model, scene.output.stations, n_steps // every + 1)
     rec.add(state.t, state.d, state.phi)
     tic = time.perf_counter()
     with _progress(n_steps, "dynamic", progress) as bar:

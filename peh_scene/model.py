@@ -39,6 +39,7 @@ __all__ = [
     "Initial",
     "Output",
     "Newton",
+    "Coupling",
     "Fluid",
 ]
 
@@ -154,7 +155,10 @@ class Static(Section):
 
 
 class Time(Section):
-    dt: PositiveFloat = Field(description="time step, s")
+    dt: PositiveFloat | None = Field(
+        default=None,
+        description="time step, s (structure-only scenes; a coupled scene takes fluid.dt)",
+    )
     end: PositiveFloat = Field(description="end time, s")
     rho_inf: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
         default=0.8, description="spectral radius at infinite frequency (generalized-alpha)"
@@ -162,7 +166,7 @@ class Time(Section):
 
     @model_validator(mode="after")
     def _enough_steps(self) -> Time:
-        if self.dt > self.end:
+        if self.dt is not None and self.dt > self.end:
             raise ValueError(f"dt={self.dt} is larger than end={self.end}")
         return self
 
@@ -197,6 +201,30 @@ class Newton(Section):
     max_iterations: PositiveInt = 30
 
 
+class Coupling(Section):
+    """Strong coupling of beam and fluid: one coupling iteration per PIMPLE outer corrector."""
+
+    method: Literal["iqn_ils", "aitken", "constant"] = Field(
+        default="iqn_ils", description="acceleration (constant relaxation: tests only)"
+    )
+    tolerance: PositiveFloat = Field(
+        default=1e-4, description="relative interface residual ||x~ - x|| / ||x~|| that ends a step"
+    )
+    omega: Annotated[float, Field(gt=0.0, le=1.0)] = Field(
+        default=0.1, description="relaxation of the first iteration (and of 'constant')"
+    )
+    reuse: Annotated[int, Field(ge=0)] = Field(
+        default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
+    )
+    filter: Literal["QR1", "QR2"] = "QR2"
+    filter_eps: PositiveFloat = Field(default=1e-2, description="IQN-ILS QR filter limit")
+    on_max_iterations: Literal["error", "warn"] = Field(
+        default="error",
+        description="when fluid.outer_correctors pass without convergence: stop, or go on and "
+        "count the step in the run summary",
+    )
+
+
 class Scene(Section):
     beam: Beam = Field(default_factory=Beam)
     circuit: Circuit | None = None
@@ -207,6 +235,7 @@ class Scene(Section):
     output: Output = Field(default_factory=Output)
     newton: Newton = Field(default_factory=Newton)
     fluid: Fluid | None = None
+    coupling: Coupling = Field(default_factory=Coupling)
 
     @property
     def analysis(self) -> Literal["static", "dynamic"]:
@@ -232,6 +261,15 @@ class Scene(Section):
                 problems.append("time: base_acceleration and pulse loads need a time section")
             if self.initial is not None:
                 problems.append("time: an initial mode shape needs a time section")
+        if self.time is not None:
+            if self.fluid is None and self.time.dt is None:
+                problems.append("time.dt: a structure-only dynamic scene needs a time step")
+            if self.fluid is not None and self.time.dt is not None:
+                problems.append(
+                    "time.dt: a coupled scene takes its time step from fluid.dt; remove time.dt"
+                )
+        elif self.fluid is not None:
+            problems.append("time: a coupled scene needs a time section (end, rho_inf)")
         if problems:
             raise ValueError("; ".join(problems))
         return self

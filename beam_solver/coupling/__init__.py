@@ -17,3 +17,8 @@ __all__ = [
     "Aitken",
     "ConstantRelaxation",
 ]
+
+from .driver import CouplingDriver, CouplingError, StepRecord  # noqa: E402
+from .interface import InterfaceMap  # noqa: E402
+
+__all__ += ["CouplingDriver", "CouplingError", "InterfaceMap", "StepRecord"]

@@ -1,0 +1,82 @@
+"""Recording nodal states during a run and mapping them to the output stations."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from peh_scene import Scene
+
+from .model import BeamModel
+
+__all__ = ["BeamResult", "Recorder"]
+
+
+@dataclass
+class BeamResult:
+    """Recorded history of a run at the output stations."""
+
+    t: np.ndarray  # (nt,) s (static: load factor)
+    s: np.ndarray  # (ns,) arc length from the clamp, m
+    axial: np.ndarray  # (ns,) axial coordinate on the undeformed axis, m
+    x: np.ndarray  # (nt, ns) current x, m
+    z: np.ndarray  # (nt, ns) current z, m
+    psi: np.ndarray  # (nt, ns) cross-section rotation, rad
+    voltage: np.ndarray | None  # (nt,) V
+    summary: dict = field(default_factory=dict)
+    scene: Scene | None = None
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {"t": self.t, "s": self.s, "axial": self.axial, "x": self.x, "z": self.z}
+        out["psi"] = self.psi
+        sc = self.scene
+        if sc is not None and sc.beam.layers.piezo is not None:
+            from .section import laminate
+
+            sec = laminate(sc.beam)
+            out["theta"] = np.array(sec.theta)
+            out["capacitance_per_length"] = np.array(sec.capacitance_per_length)
+        if self.voltage is not None:
+            out["voltage"] = self.voltage
+            out["resistance"] = np.array(sc.circuit.resistance)
+            out["electrode"] = np.array(sc.circuit.electrode)
+        return out
+
+
+class Recorder:
+    """Nodal DOFs at the recorded steps, mapped to the stations once at the end."""
+
+    def __init__(self, model: BeamModel, stations: int, capacity: int = 1024):
+        self.model = model
+        self.s = np.linspace(0.0, model.length, stations)
+        self.d = np.empty((capacity, model.n_dofs))
+        self.t = np.empty(capacity)
+        self.phi = np.empty(capacity)
+        self.n = 0
+
+    def add(self, t: float, d: np.ndarray, phi: float) -> None:
+        if self.n == self.t.size:  # grow geometrically: runs of unknown length (coupled)
+            self.d = np.concatenate([self.d, np.empty_like(self.d)])
+            self.t = np.concatenate([self.t, np.empty_like(self.t)])
+            self.phi = np.concatenate([self.phi, np.empty_like(self.phi)])
+        self.t[self.n] = t
+        self.d[self.n] = d
+        self.phi[self.n] = phi
+        self.n += 1
+
+    def result(self, scene: Scene, with_voltage: bool, summary: dict) -> BeamResult:
+
+        m = self.model
+        d = self.d[: self.n]
+        su, sw, spsi = m.sampler(self.s)
+        X = m.elements.X
+        # station reference positions by the same linear interpolation as the DOFs
+        x_ref = X[0, 0] + self.s * m.axis[0]
+        z_ref = X[0, 1] + self.s * m.axis[1]
+        x = x_ref[None, :] + (su @ d.T).T
+        z = z_ref[None, :] + (sw @ d.T).T
+        psi = (spsi @ d.T).T
+        axial = scene.beam.axial_origin + self.s
+        volt = self.phi[: self.n].copy() if with_voltage else None
+        return BeamResult(self.t[: self.n].copy(), self.s, axial, x, z, psi, volt, summary, scene)
