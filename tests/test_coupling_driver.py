@@ -34,15 +34,22 @@ def _coupled(scene, accelerator, steps_per_period=40, periods=3, on_max="error")
     h = model.length / (model.n_nodes - 1)
     m_a = RATIO * model.section.rhoA * h * np.ones(iface.n)
     m_a[[0, -1]] *= 0.5  # tributary lengths at the ends
-    fluid = AddedMassFluid(iface.rest, model.normal, m_a, dt, steps, motion_tol=1e-3 * accelerator.tol)
+    fluid = AddedMassFluid(
+        iface.rest, model.normal, m_a, dt, steps, motion_tol=1e-3 * accelerator.tol
+    )
     beam = DynamicBeam(model, 0.8, 1e-10, 30)
     zero = np.zeros(model.n_dofs)
     loads = SceneLoads(model, sc)
     beam.start(0.0, zero, zero, loads(0.0))
     tips = []
     drv = CouplingDriver(
-        beam, fluid, iface, accelerator, external_load=loads,
-        on_max_iterations=on_max, on_commit=lambda s: tips.append((s.t, s.d[-2])),
+        beam,
+        fluid,
+        iface,
+        accelerator,
+        external_load=loads,
+        on_max_iterations=on_max,
+        on_commit=lambda s: tips.append((s.t, s.d[-2])),
     )
     drv.run()
     return drv, np.array(tips), f_wet
@@ -80,5 +87,7 @@ def test_unconverged_steps_stop_or_are_counted(scene):
     with pytest.raises(CouplingError, match="unconverged"):
         _coupled(scene, Aitken(omega0=0.01, tol=1e-14, atol=0.0), periods=0.2)
     with pytest.warns(UserWarning, match="unconverged"):
-        drv, _, _ = _coupled(scene, Aitken(omega0=0.01, tol=1e-14, atol=0.0), periods=0.2, on_max="warn")
+        drv, _, _ = _coupled(
+            scene, Aitken(omega0=0.01, tol=1e-14, atol=0.0), periods=0.2, on_max="warn"
+        )
     assert drv.summary()["unconverged_steps"] > 0
