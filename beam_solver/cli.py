@@ -32,6 +32,17 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("scene", help="scene YAML file")
     run.add_argument("--out", required=True, help="output directory (created)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    fsi = sub.add_parser(
+        "fsi",
+        help="run a coupled beam / pimpleFoam simulation (scene with a fluid section)",
+        description="Strongly coupled run: pimpleFoam drives the clock, one coupling iteration "
+        "per PIMPLE outer corrector, IQN-ILS acceleration (scene 'coupling'). Writes "
+        "DIR/fluid (the OpenFOAM case), DIR/beam.npz, DIR/coupling.csv, DIR/summary.json.",
+    )
+    fsi.add_argument("scene", help="scene YAML file with fluid and time sections")
+    fsi.add_argument("--out", required=True, help="run directory (created)")
+    fsi.add_argument("--overwrite", action="store_true", help="replace an existing fluid case")
+    fsi.add_argument("--quiet", action="store_true", help="no progress bar")
     modes = sub.add_parser(
         "modes",
         help="print natural frequencies about the undeformed state as JSON",
@@ -62,6 +73,12 @@ def main(argv: list[str] | None = None) -> int:
                 oc = modes(model, args.n, open_circuit=True)
                 out["open_circuit_frequencies_hz"] = oc.frequencies_hz.tolist()
             print(json.dumps(out))
+            return 0
+        if args.command == "fsi":
+            from .coupling.run_fsi import run_fsi
+
+            summary = run_fsi(scene, args.out, progress=not args.quiet, overwrite=args.overwrite)
+            print(json.dumps(summary["coupling"]))
             return 0
         from .run import run_scene, save_result
 

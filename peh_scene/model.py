@@ -213,6 +213,12 @@ class Coupling(Section):
     omega: Annotated[float, Field(gt=0.0, le=1.0)] = Field(
         default=0.1, description="relaxation of the first iteration (and of 'constant')"
     )
+    reference_displacement: PositiveFloat | None = Field(
+        default=None,
+        description="m; the residual also counts as converged below tolerance times this "
+        "displacement at every lumped point (none: 1e-3 beam.length), so that steps with a "
+        "nearly still beam do not chase round-off",
+    )
     reuse: Annotated[int, Field(ge=0)] = Field(
         default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
     )

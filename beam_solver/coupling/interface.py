@@ -1,9 +1,13 @@
-"""The coupling interface seen from the beam: lumped points on beam nodes.
+"""The coupling interface seen from the beam: lumped points along the beam axis.
 
 The fluid side reports a force (x, z) and a moment per lumped point and per metre
-of width, and takes a position and a rotation per lumped point. Lumped points sit
-on beam nodes, so loads go straight to nodal DOFs and the motion is read off
-nodal DOFs. The interface unknown handed to the accelerator is the lumped-point
+of width, and takes a position and a rotation per lumped point. A lumped point
+at arc length s moves with the beam interpolated linearly between the nodes
+around it (S, a sparse sampler), and its load goes to those nodes by the
+transpose, g = S^T f: the two maps are work-conjugate, so the exchange neither
+creates nor loses energy. On a node the maps are the identity.
+
+The interface unknown handed to the accelerator is the lumped-point
 displacement with rotations scaled by the spacing of the points, so that
 translations and rotations weigh alike in its norm.
 """
@@ -20,34 +24,29 @@ __all__ = ["InterfaceMap"]
 class InterfaceMap:
     def __init__(self, model: BeamModel, s_points: np.ndarray):
         s_points = np.asarray(s_points, dtype=float)
-        nodes = np.rint(s_points / model.length * (model.n_nodes - 1)).astype(int)
-        off = np.abs(model.s_nodes[np.clip(nodes, 0, model.n_nodes - 1)] - s_points)
-        if nodes.min() < 0 or nodes.max() >= model.n_nodes or off.max() > 1e-9 * model.length:
+        if s_points.ndim != 1 or s_points.size < 2:
+            raise ValueError(f"lumped points: need at least 2 arc lengths, got {s_points!r}")
+        tol = 1e-9 * model.length
+        if s_points.min() < -tol or s_points.max() > model.length + tol:
             raise ValueError(
-                "lumped points must lie on beam nodes: got arc lengths "
-                f"{s_points.tolist()} for {model.n_nodes - 1} elements of length "
-                f"{model.length / (model.n_nodes - 1):g} m (choose beam.elements as a multiple "
-                "of the lumped-point intervals)"
+                f"lumped points: arc lengths {s_points.min():g} .. {s_points.max():g} m leave "
+                f"the beam [0, {model.length:g}] m"
             )
         self.model = model
-        self.nodes = nodes
-        self.n = nodes.size
-        self.scale = model.length / max(self.n - 1, 1)
-        self.rest = model.elements.X[nodes]
+        self.s = s_points
+        self.n = s_points.size
+        self.Su, self.Sw, self.Spsi = model.sampler(s_points)
+        self.scale = model.length / (self.n - 1)
+        self.rest = model.elements.X[0] + s_points[:, None] * model.axis[None, :]
 
     def loads(self, forces: np.ndarray, moments: np.ndarray) -> np.ndarray:
         """Nodal load vector (n_dofs,) from forces (n, 2) and moments (n,) per metre."""
-        g = np.zeros(self.model.n_dofs)
         b = self.model.scene.beam.width
-        g[3 * self.nodes] = b * forces[:, 0]
-        g[3 * self.nodes + 1] = b * forces[:, 1]
-        g[3 * self.nodes + 2] = b * moments
-        return g
+        return b * (self.Su.T @ forces[:, 0] + self.Sw.T @ forces[:, 1] + self.Spsi.T @ moments)
 
     def vector(self, d: np.ndarray) -> np.ndarray:
         """Interface unknown (3 n,) of the beam DOFs ``d``: (u, w, psi * spacing) per point."""
-        nodal = d.reshape(-1, 3)[self.nodes]
-        return np.concatenate([nodal[:, 0], nodal[:, 1], nodal[:, 2] * self.scale])
+        return np.concatenate([self.Su @ d, self.Sw @ d, (self.Spsi @ d) * self.scale])
 
     def motion(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Positions (n, 2) and rotations (n,) of the lumped points for an interface vector."""

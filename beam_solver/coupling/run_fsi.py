@@ -1,0 +1,129 @@
+"""One coupled simulation: build the pimpleFoam case, run it with the beam, record.
+
+Outputs in the run directory:
+
+* ``fluid/``: the OpenFOAM case (ParaView opens ``fluid/case.foam``);
+* ``beam.npz``: as a structure-only run (psi, positions, voltage at the stations);
+* ``coupling.csv``: per step: time, dt, coupling iterations, outer correctors,
+  interface residual, wall time of fluid, beam, exchange and accelerator;
+* ``summary.json``: totals, iterations, timings, and the fluid's own timings.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from peh_scene import Scene
+
+from ..dynamics import DynamicBeam
+from ..initial import initial_displacement
+from ..loads import SceneLoads
+from ..model import BeamModel
+from ..output import write_json, write_npz
+from ..record import Recorder
+from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
+from .driver import CouplingDriver
+from .interface import InterfaceMap
+
+__all__ = ["accelerator_for", "run_fsi"]
+
+
+def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
+    """The scene's accelerator for an interface of ``n_points`` lumped points."""
+    c = scene.coupling
+    ref = c.reference_displacement or 1e-3 * scene.beam.length
+    tol = {"tol": c.tolerance, "atol": c.tolerance * ref * np.sqrt(3 * n_points)}
+    if c.method == "iqn_ils":
+        return IQNILS(omega0=c.omega, reuse=c.reuse, filter=c.filter, eps=c.filter_eps, **tol)
+    if c.method == "aitken":
+        return Aitken(omega0=c.omega, **tol)
+    return ConstantRelaxation(c.omega, **tol)
+
+
+def run_fsi(
+    scene: Scene, out_dir: str | Path, progress: bool = True, overwrite: bool = False
+) -> dict:
+    """Run the coupled scene into ``out_dir``; returns the summary."""
+    from openfoam_cases import FluidRun, build_case
+
+    if scene.fluid is None or scene.time is None:
+        raise ValueError("fluid: a coupled run needs a fluid and a time section")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    say = (lambda line: tqdm.write(line)) if progress else None
+    case = build_case(
+        scene, out_dir / "fluid", end_time=scene.time.end, overwrite=overwrite, progress=say
+    )
+
+    model = BeamModel(scene)
+    beam = DynamicBeam(
+        model, scene.time.rho_inf, scene.newton.tolerance, scene.newton.max_iterations
+    )
+    loads = SceneLoads(model, scene)
+    d0 = np.zeros(model.n_dofs)
+    if scene.initial is not None:
+        d0 = initial_displacement(model, scene.initial)
+    state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
+    iface = InterfaceMap(model, np.asarray(case.s))
+    recorder = Recorder(model, scene.output.stations)
+    recorder.add(state.t, state.d, state.phi)
+    n_steps = int(math.ceil(scene.time.end / scene.fluid.dt - 1e-9))
+    bar = tqdm(total=n_steps, desc="fsi", unit="step", mininterval=1.0, disable=not progress)
+    every = scene.output.every
+
+    def on_commit(st):
+        if st.step % every == 0:
+            recorder.add(st.t, st.d, st.phi)
+        bar.update(1)
+
+    tic = time.perf_counter()
+    fluid = FluidRun(case, end_time=scene.time.end, n_outer=scene.fluid.outer_correctors)
+    try:
+        fluid.start()
+        driver = CouplingDriver(
+            beam,
+            fluid,
+            iface,
+            accelerator_for(scene, iface.n),
+            external_load=loads,
+            on_max_iterations=scene.coupling.on_max_iterations,
+            on_commit=on_commit,
+        )
+        driver.run()
+    finally:
+        fluid.finish()
+        bar.close()
+    wall = time.perf_counter() - tic
+
+    result = recorder.result(scene, model.electrode is not None, {})
+    write_npz(out_dir / "beam.npz", **result.arrays())
+    table = driver.table()
+    buf = io.StringIO()
+    if table:
+        writer = csv.DictWriter(buf, fieldnames=list(table[0]))
+        writer.writeheader()
+        writer.writerows(table)
+    tmp = out_dir / ".coupling.csv.tmp"
+    tmp.write_text(buf.getvalue())
+    tmp.replace(out_dir / "coupling.csv")
+    summary = {
+        "analysis": "fsi",
+        "seconds": wall,
+        "coupling": driver.summary(),
+        "fluid_timings": fluid.timings.as_dict(),
+        "cells": case.manifest.cells,
+        "lumped_points": int(iface.n),
+        "beam_newton_iterations": beam.stats.newton_iterations,
+    }
+    if result.voltage is not None and result.voltage.size:
+        summary["voltage_max_abs"] = float(np.max(np.abs(result.voltage)))
+    summary["tip_max_abs_z"] = float(np.max(np.abs(result.z[:, -1] - scene.beam.clamp[1])))
+    write_json(out_dir / "summary.json", summary)
+    return summary
