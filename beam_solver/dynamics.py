@@ -205,9 +205,9 @@ class DynamicBeam:
             d1[free] += dd
             self.stats.seconds_solve += _time.perf_counter() - toc
             self.stats.newton_iterations += 1
-            # the linear theory is a linear problem: one solve is exact
-            small = increment_ratio(dd, d1[free], m.length) <= self.tolerance
-            if small or not m.geometrically_exact:
+            # also for the linear theory: a second solve refines the first against the
+            # round-off that cond(K) ~ EA L^2 / EI ~ 1e8 leaves in it
+            if increment_ratio(dd, d1[free], m.length) <= self.tolerance:
                 v1, a1 = sch.kinematics(dt, s0.d, s0.v, s0.a, d1)
                 f1, _ = m.internal(d1, with_tangent=False)
                 res = 0.0
