@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from peh_scene import SceneError, load_scene
+from peh_scene import load_scene_or_exit
 
 from .dynamics import NewtonError
 
@@ -56,12 +56,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        for line in exc.problems:
-            print(f"{exc.source}: {line}", file=sys.stderr)
-        return 2
+    scene = load_scene_or_exit(args.scene)
     try:
         if args.command == "modes":
             from .modal import modes

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from .load import SceneError, load_scene
+from .load import load_scene_or_exit
 from .model import Scene
 
 
@@ -22,12 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "schema":
         print(json.dumps(Scene.model_json_schema(), indent=2))
         return 0
-    try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
-        for line in exc.problems:
-            print(f"{exc.source}: {line}", file=sys.stderr)
-        return 2
+    scene = load_scene_or_exit(args.scene)
     print(scene.model_dump_json(indent=2))
     return 0
 

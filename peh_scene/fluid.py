@@ -52,6 +52,8 @@ class ExistingCase(_Section):
 
 
 class Fluid(_Section):
+    """Flow condition, domain, mesh and PIMPLE numerics of the pimpleFoam case."""
+
     density: PositiveFloat = Field(default=20.0, description="fluid density rho, kg/m^3")
     viscosity: PositiveFloat = Field(default=0.2, description="dynamic viscosity mu, Pa s")
     inlet_velocity: PositiveFloat = Field(default=15.0, description="uniform inlet speed, m/s")

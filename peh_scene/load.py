@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +12,7 @@ from pydantic import BaseModel, ValidationError
 
 from .model import Scene
 
-__all__ = ["SceneError", "load_scene", "parse_scene"]
+__all__ = ["SceneError", "load_scene", "parse_scene", "load_scene_or_exit"]
 
 
 class SceneError(ValueError):
@@ -77,3 +78,13 @@ def load_scene(path: str | Path) -> Scene:
     except yaml.YAMLError as exc:
         raise SceneError(str(path), [f"not valid YAML: {exc}"]) from None
     return parse_scene(data, str(path))
+
+
+def load_scene_or_exit(path: str | Path) -> Scene:
+    """For command lines: the scene, or one line per problem on stderr and exit status 2."""
+    try:
+        return load_scene(path)
+    except SceneError as exc:
+        for line in exc.problems:
+            print(f"{exc.source}: {line}", file=sys.stderr)
+        raise SystemExit(2) from None
