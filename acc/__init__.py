@@ -1,0 +1,85 @@
+"""Averaged curvature criterion (ACC): electrode placement from a rotation field.
+
+Everything works on a cross-section rotation field ``psi(x, t)`` given at stations
+``x`` (m) in the paper's layout ``Q[nx, nt]`` (rad); no solver is needed. Reference:
+Shang, Hoareau, Zilian, the averaged curvature criterion, sections 3-5.
+
+Criterion (:mod:`acc.criterion`)
+    :func:`averaged_curvature`, :func:`averaged_curvatures`, :func:`algorithm1`,
+    :func:`algorithm2`, :func:`free_optimum`, :func:`tip_profile`, :func:`length_profile`
+Baseline (:mod:`acc.baseline`)
+    :func:`strain_node_range`, :func:`strain_nodes`, :func:`dominant_shape`
+One-way voltage, paper Eq. 6 (:mod:`acc.voltage`)
+    :func:`voltage`, :func:`voltages`, :func:`one_way_voltage`
+Limit cycle (:mod:`acc.steady`)
+    :func:`steady_peak`, :func:`mean_power`, :func:`steady_metrics`, :func:`lco_period`,
+    :class:`NotLimitCycleError`
+Exact optimum (:mod:`acc.optimum`)
+    :func:`exact_optimum`, :func:`optimal_resistance`
+Studies and ranking (:mod:`acc.rank`, command line ``python -m acc rank``)
+    :func:`rank_study`
+Euler-Bernoulli cantilever modes: :mod:`acc.modes`
+"""
+
+__version__ = "0.1.0"
+
+from . import modes
+from .baseline import dominant_shape, strain_node_range, strain_nodes
+from .criterion import (
+    algorithm1,
+    algorithm2,
+    averaged_curvature,
+    averaged_curvatures,
+    free_optimum,
+    length_profile,
+    tip_profile,
+)
+from .optimum import ExactOptimum, exact_optimum, optimal_resistance
+from .params import CircuitConstants, circuit_constants, paper_constants
+from .rank import RankedRange, Ranking, rank_study
+from .record import PsiRecord, RecordError, load_record
+from .steady import (
+    NotLimitCycleError,
+    SteadyMetrics,
+    lco_period,
+    mean_power,
+    steady_metrics,
+    steady_peak,
+)
+from .voltage import one_way_voltage, voltage, voltages
+
+__all__ = [
+    "__version__",
+    "modes",
+    "algorithm1",
+    "algorithm2",
+    "averaged_curvature",
+    "averaged_curvatures",
+    "free_optimum",
+    "tip_profile",
+    "length_profile",
+    "strain_node_range",
+    "strain_nodes",
+    "dominant_shape",
+    "voltage",
+    "voltages",
+    "one_way_voltage",
+    "steady_peak",
+    "mean_power",
+    "steady_metrics",
+    "lco_period",
+    "SteadyMetrics",
+    "NotLimitCycleError",
+    "exact_optimum",
+    "ExactOptimum",
+    "optimal_resistance",
+    "rank_study",
+    "Ranking",
+    "RankedRange",
+    "CircuitConstants",
+    "circuit_constants",
+    "paper_constants",
+    "load_record",
+    "PsiRecord",
+    "RecordError",
+]

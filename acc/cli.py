@@ -1,0 +1,321 @@
+"""Command line: ``python -m acc rank PSI.npz --study tip|length|free --out DIR``."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+from . import __version__
+from .output import csv_bytes, figure_bytes, json_bytes, write_files
+from .params import CircuitConstants, default_clamp_x, paper_constants
+from .rank import COLUMNS, PAPER_COVERAGES, PAPER_X_MID, STUDIES, Ranking, rank_study
+from .record import PsiRecord, load_record
+
+__all__ = ["main", "build_parser"]
+
+_DESCRIPTION = """\
+Rank electrode ranges of a piezoelectric beam by the averaged curvature criterion
+(ACC) and by their exact one-way voltage, from a recorded rotation field psi(x, t).
+
+The input is the beam solver's npz: t [nt] (s), s [ns] (m, arc length from the
+clamp) or axial [ns] (m), psi [nt, ns] (rad, time first), and optionally theta
+(N m/V), capacitance_per_length (F/m), resistance (Ohm). Stations are x = axial when
+present, else clamp_x + s.
+
+Studies:
+  tip     x2 at the tip; coverage 10 %, 15 %, ..., 100 % of the beam length from the
+          tip, plus the Algorithm 1 range, the strain-node baselines and the best x1 by
+          exact one-way voltage and by power.
+  length  electrodes of --length centred at --x-mid, plus the Algorithm 2 range, the
+          node baseline and the best position by exact voltage and by power.
+  free    both ends free, at least --min-length long: the ACC free optimum, the exact
+          optimum over all station pairs (by voltage, by power), the strain-node
+          baselines and full coverage.
+
+Writes into DIR (atomically; nothing on error):
+  ranking_<study>.csv   one row per range: ranks, x1, x2, length, x_mid, coverage,
+                        ACC value (1/m), steady peak voltage (V), mean power (W)
+  choice_<study>.json   the ACC range, the best ranges, the period and where each
+                        circuit constant came from
+  ranking_<study>.<fmt> a figure of peak voltage over the ranges
+
+Exit status: 0 on success, 1 when the input or its signal cannot be used (one line on
+stderr says why), 2 on a bad command line."""
+
+
+def _finite(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+    return v
+
+
+def _positive(text: str) -> float:
+    v = _finite(text)
+    if v <= 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return v
+
+
+def _fraction(text: str) -> float:
+    v = _finite(text)
+    if not 0.0 < v < 1.0:
+        raise argparse.ArgumentTypeError(f"must lie in (0, 1), got {text!r}")
+    return v
+
+
+def _count(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    paper = paper_constants()
+    parser = argparse.ArgumentParser(
+        prog="python -m acc",
+        description="Averaged curvature criterion (ACC): electrode ranking from psi(x, t).",
+    )
+    parser.add_argument("--version", action="version", version=f"acc {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    rank = sub.add_parser(
+        "rank",
+        help="rank electrode ranges of one study",
+        description=_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    rank.add_argument(
+        "npz", metavar="PSI.npz", type=Path, help="rotation record (the beam solver's beam.npz)"
+    )
+    rank.add_argument(
+        "--study", required=True, choices=STUDIES, help="which study to run (see above)"
+    )
+    rank.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        type=Path,
+        help="output directory (created if needed)",
+    )
+    rank.add_argument(
+        "--clamp-x",
+        type=_finite,
+        default=None,
+        metavar="M",
+        help="axial coordinate of the clamp, m; used as x = clamp_x + s when the "
+        f"npz has no 'axial' key (default {default_clamp_x():g}, the scene "
+        "model's clamp)",
+    )
+    rank.add_argument(
+        "--theta",
+        type=_finite,
+        default=None,
+        metavar="NM_PER_V",
+        help="coupling theta = e31 b (hS + hP), N m/V; overrides the npz value; "
+        f"when neither is given the paper's {paper.theta:.6g} is used",
+    )
+    rank.add_argument(
+        "--capacitance",
+        type=_positive,
+        default=None,
+        metavar="F_PER_M",
+        help="capacitance per electrode length c = 2 b eps33 / hP, F/m; overrides "
+        f"the npz value; default the paper's {paper.c:.6g}",
+    )
+    rank.add_argument(
+        "--resistance",
+        type=_positive,
+        default=None,
+        metavar="OHM",
+        help=f"load resistance R, Ohm; overrides the npz value; default the paper's {paper.R:g}",
+    )
+    rank.add_argument(
+        "--length",
+        type=_positive,
+        default=0.1,
+        metavar="M",
+        help="electrode length of the 'length' study, m; both ends must be "
+        "stations for Algorithm 2 (default 0.1)",
+    )
+    rank.add_argument(
+        "--x-mid",
+        type=_finite,
+        nargs="+",
+        default=list(PAPER_X_MID),
+        metavar="M",
+        help="electrode centres of the 'length' study, m (default the paper's 20 "
+        "values 0.17 ... 0.65)",
+    )
+    rank.add_argument(
+        "--coverage",
+        type=_positive,
+        nargs="+",
+        default=list(PAPER_COVERAGES),
+        metavar="PCT",
+        help="coverages of the 'tip' study, percent of the beam length from the "
+        "tip (default 10 15 ... 100)",
+    )
+    rank.add_argument(
+        "--min-length",
+        type=_positive,
+        default=0.05,
+        metavar="M",
+        help="shortest electrode of the 'free' study, m (default 0.05; a choice, "
+        "the paper gives none)",
+    )
+    rank.add_argument(
+        "--rtol",
+        type=_fraction,
+        default=0.02,
+        help="limit-cycle test: peak |phi| and RMS of the last periods must agree "
+        "to this relative tolerance (default 0.02)",
+    )
+    rank.add_argument(
+        "--min-periods",
+        type=_count,
+        default=3,
+        metavar="N",
+        help="limit-cycle test: steady whole periods required (default 3)",
+    )
+    rank.add_argument(
+        "--figure-format",
+        choices=("png", "pdf", "svg"),
+        default="png",
+        help="file format of the figure (default png)",
+    )
+    return parser
+
+
+def _constants(record: PsiRecord, args) -> tuple[CircuitConstants, dict[str, str]]:
+    paper = paper_constants()
+    values, sources = {}, {}
+    for key, option, stored, default in (
+        ("theta", args.theta, record.theta, paper.theta),
+        ("capacitance_per_length", args.capacitance, record.c, paper.c),
+        ("resistance", args.resistance, record.R, paper.R),
+    ):
+        if option is not None:
+            values[key], sources[key] = option, "option"
+        elif stored is not None:
+            values[key], sources[key] = stored, "npz"
+        else:
+            values[key], sources[key] = default, "default (paper value)"
+    return CircuitConstants(
+        values["theta"], values["capacitance_per_length"], values["resistance"]
+    ), sources
+
+
+def _ratio(a: float, b: float) -> float | None:
+    return a / b if b > 0.0 else None
+
+
+def _choice(
+    ranking: Ranking,
+    record: PsiRecord,
+    constants: CircuitConstants,
+    sources: dict[str, str],
+    clamp_x: float,
+    seconds: float,
+) -> dict:
+    best_v, best_p = ranking.best("voltage"), ranking.best("power")
+    c = ranking.chosen
+    not_from_npz = [k for k, s in sources.items() if s != "npz"]
+    notes = list(ranking.notes)
+    if not_from_npz:
+        notes.append(
+            "not taken from the npz: " + ", ".join(f"{k} ({sources[k]})" for k in not_from_npz)
+        )
+    return {
+        "study": ranking.study,
+        "chosen": c.as_dict(),
+        "best_by_voltage": best_v.as_dict(),
+        "best_by_power": best_p.as_dict(),
+        "acc_over_best_voltage": _ratio(c.peak_voltage, best_v.peak_voltage),
+        "acc_over_best_power": _ratio(c.mean_power, best_p.mean_power),
+        "period_s": ranking.period,
+        "circuit": {
+            "theta_N_m_per_V": constants.theta,
+            "capacitance_per_length_F_per_m": constants.c,
+            "resistance_Ohm": constants.R,
+            "source": sources,
+        },
+        "parameters_not_from_npz": not_from_npz,
+        "settings": ranking.settings,
+        "input": {
+            "path": record.path,
+            "stations": int(record.x.size),
+            "samples": int(record.t.size),
+            "t_span_s": [float(record.t[0]), float(record.t[-1])],
+            "x_span_m": [float(record.x[0]), float(record.x[-1])],
+            "x_source": record.x_source,
+            "clamp_x_m": clamp_x if record.x_source != "axial" else None,
+        },
+        "exact_ranges_evaluated": int(ranking.exact.x1.size),
+        "exact_ranges_not_steady": ranking.exact.n_unsteady,
+        "wall_time_s": seconds,
+        "notes": notes,
+    }
+
+
+def _rank(args) -> int:
+    from .figure import ranking_figure  # matplotlib only when a figure is drawn
+
+    start = time.perf_counter()
+    clamp_x = default_clamp_x() if args.clamp_x is None else args.clamp_x
+    record = load_record(args.npz, clamp_x)
+    constants, sources = _constants(record, args)
+    ranking = rank_study(
+        args.study,
+        record.t,
+        record.x,
+        record.Q,
+        constants,
+        length=args.length,
+        x_mid=args.x_mid,
+        coverages=args.coverage,
+        min_length=args.min_length,
+        rtol=args.rtol,
+        min_periods=args.min_periods,
+    )
+    table = csv_bytes(COLUMNS, [r.as_dict() for r in ranking.rows])
+    figure = figure_bytes(ranking_figure(ranking), fmt=args.figure_format)
+    choice = json_bytes(
+        _choice(ranking, record, constants, sources, clamp_x, time.perf_counter() - start)
+    )
+    s = args.study
+    paths = write_files(
+        args.out,
+        {
+            f"ranking_{s}.csv": table,
+            f"choice_{s}.json": choice,
+            f"ranking_{s}.{args.figure_format}": figure,
+        },
+    )
+    c = ranking.chosen
+    print(
+        f"{s}: ACC range [{c.x1:.6g}, {c.x2:.6g}] m, {c.peak_voltage:.4g} V "
+        f"(rank {c.rank_voltage} of {len(ranking.rows)} by voltage); wrote "
+        + ", ".join(str(p) for p in paths)
+    )
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        return _rank(args)
+    except (ValueError, OSError) as exc:  # RecordError and NotLimitCycleError are ValueErrors
+        msg = " ".join(str(exc).split())
+        print(f"python -m acc {args.command}: error: {msg}", file=sys.stderr)
+        return 1

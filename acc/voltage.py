@@ -1,0 +1,238 @@
+"""One-way voltage of an electrode from the rotation field (paper Eq. 6).
+
+For an electrode on ``[x1, x2]`` of a bimorph in parallel connection,
+
+    C_p dphi/dt + phi / R = -theta d(dpsi)/dt,   dpsi = psi(x2, t) - psi(x1, t),
+    C_p = c (x2 - x1),                           phi(t0) = 0,
+
+with ``theta = e31 b (hS + hP)`` (N m/V, may be negative) and ``c = 2 b eps33 / hP``
+(F/m). "One-way" means the voltage is computed from a given motion; its moment does
+not act back on the beam.
+
+Taking ``dpsi`` linear between samples, the equation is solved exactly on each step
+``h = t[k+1] - t[k]`` (exponential integrator). With ``tau = R C_p`` and
+``a = exp(-h / tau)``:
+
+    phi[k+1] = a phi[k] - (theta / C_p) g(h / tau) (dpsi[k+1] - dpsi[k]),
+    g(z) = (1 - exp(-z)) / z,
+
+which tends to the open circuit ``phi = -theta (dpsi - dpsi[0]) / C_p`` as R -> inf
+and to ``phi = -R theta d(dpsi)/dt`` as R -> 0. The recursion is a first-order linear
+filter: with equal steps it runs as ``scipy.signal.lfilter`` over all ranges that share
+``C_p`` and ``R`` at once; with unequal steps as a parallel prefix scan over time.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.signal import lfilter
+
+from ._checks import as_field, as_range, as_ranges, as_stations, as_times, is_uniform
+from .stations import delta_rows, row_chunks
+
+__all__ = ["one_way_voltage", "voltage", "voltages", "check_circuit", "response"]
+
+#: memory allowed for the temporary arrays of one block of rows, bytes
+DEFAULT_MAX_BYTES = 64 * 2**20
+
+
+def _g(z: np.ndarray) -> np.ndarray:
+    """``(1 - exp(-z)) / z`` with its limit 1 at ``z = 0``."""
+    z = np.asarray(z, dtype=float)
+    small = z < 1e-12
+    zs = np.where(small, 1.0, z)
+    return np.where(small, 1.0 - 0.5 * z, -np.expm1(-zs) / zs)
+
+
+def check_circuit(theta, C_p, R, nrows: int) -> tuple[float, np.ndarray, np.ndarray]:
+    """Validate circuit parameters; return ``theta`` and ``C_p``, ``R`` as ``(nrows,)`` arrays.
+
+    ``C_p`` (F) must be positive and finite, ``R`` (Ohm) positive (``inf``: open circuit),
+    ``theta`` (N m/V) finite and non-zero. ``C_p`` and ``R`` are scalars or one per row.
+    """
+    try:
+        theta = float(theta)
+    except (TypeError, ValueError):
+        raise ValueError(f"theta: expected a number in N m/V, got {theta!r}") from None
+    if not math.isfinite(theta) or theta == 0.0:
+        raise ValueError(f"theta: must be finite and non-zero (N m/V), got {theta!r}")
+    out = []
+    for name, val, allow_inf in (("C_p", C_p, False), ("R", R, True)):
+        arr = np.asarray(val, dtype=float)
+        if arr.ndim > 1 or (arr.ndim == 1 and arr.size != nrows):
+            raise ValueError(f"{name}: expected a scalar or {nrows} values, got shape {arr.shape}")
+        arr = np.broadcast_to(arr, (nrows,))
+        bad = np.isnan(arr) | (arr <= 0.0) | (np.isinf(arr) & (not allow_inf))
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            rule = "positive (inf: open circuit)" if allow_inf else "positive and finite"
+            raise ValueError(f"{name}: must be {rule}, got {arr[k]!r} (entry {k})")
+        out.append(arr)
+    return theta, out[0], out[1]
+
+
+def _uniform_response(h: float, dpsi: np.ndarray, theta: float, C_p, R) -> np.ndarray:
+    """Exact recursion with one step ``h``: one ``lfilter`` per distinct ``(C_p, R)``.
+
+    The filter state starts at ``beta * dpsi[0]`` so that ``phi[0] = 0`` without
+    subtracting ``dpsi[0]`` from the whole signal.
+    """
+    keys = np.column_stack([np.round(np.log(C_p), 11), np.round(np.log(R), 11)])
+    if np.all(keys == keys[0]):
+        groups = [(0, slice(None))]
+    else:
+        _, first, inverse, counts = np.unique(
+            keys, axis=0, return_index=True, return_inverse=True, return_counts=True
+        )
+        members = np.split(np.argsort(inverse.ravel(), kind="stable"), np.cumsum(counts)[:-1])
+        groups = list(zip(first.tolist(), members, strict=True))
+    phi = None
+    for k, rows in groups:
+        z = h / (R[k] * C_p[k])
+        a = math.exp(-z)
+        beta = theta / C_p[k] * float(_g(z))
+        block = dpsi[rows]
+        out, _ = lfilter([-beta, beta], [1.0, -a], block, axis=1, zi=beta * block[:, :1])
+        if isinstance(rows, slice):
+            return out
+        if phi is None:
+            phi = np.empty_like(dpsi)
+        phi[rows] = out
+    return phi
+
+
+def _scan_response(t: np.ndarray, dpsi: np.ndarray, theta: float, C_p, R) -> np.ndarray:
+    """Exact recursion with unequal steps: Hillis-Steele prefix scan of affine maps.
+
+    Step k maps ``phi -> a[k] phi + u[k]``; after ``ceil(log2(nt))`` doublings each
+    element holds the composition of all steps up to it, applied to ``phi[0] = 0``.
+    """
+    h = np.diff(t)
+    tau = (R * C_p)[:, None]
+    z = h[None, :] / tau
+    A = np.exp(-z)
+    B = -(theta / C_p)[:, None] * _g(z) * np.diff(dpsi, axis=1)
+    m = B.shape[1]
+    s = 1
+    while s < m:
+        B[:, s:] = A[:, s:] * B[:, :-s] + B[:, s:]
+        A[:, s:] = A[:, s:] * A[:, :-s]
+        s *= 2
+    phi = np.zeros_like(dpsi)
+    phi[:, 1:] = B
+    return phi
+
+
+def response(
+    t: np.ndarray, uniform: bool, dpsi: np.ndarray, theta: float, C_p: np.ndarray, R: np.ndarray
+) -> np.ndarray:
+    """Unchecked kernel of :func:`one_way_voltage` for one block of rows ``(nr, nt)``."""
+    if uniform:
+        return _uniform_response((t[-1] - t[0]) / (t.size - 1), dpsi, theta, C_p, R)
+    return _scan_response(t, dpsi, theta, C_p, R)
+
+
+def one_way_voltage(t, delta_psi, theta, C_p, R, *, max_bytes: int = DEFAULT_MAX_BYTES):
+    """Exact one-way voltage for a given rotation difference (paper Eq. 6).
+
+    Parameters
+    ----------
+    t : (nt,) array, s
+        Sample times, strictly increasing.
+    delta_psi : (nt,) or (nr, nt) array, rad
+        ``psi(x2, t) - psi(x1, t)`` of one or ``nr`` electrodes, linear between samples.
+    theta : float, N m/V
+        Coupling ``e31 b (hS + hP)``.
+    C_p : float or (nr,) array, F
+        Electrode capacitance ``c (x2 - x1)``.
+    R : float or (nr,) array, Ohm
+        Load resistance; ``inf`` gives the open circuit.
+    max_bytes : int
+        Memory bound for the temporaries of one block of rows.
+
+    Returns
+    -------
+    phi : array shaped like ``delta_psi``, V
+        With ``phi[..., 0] = 0``.
+    """
+    d = np.asarray(delta_psi, dtype=float)
+    one = d.ndim == 1
+    d2 = d[None, :] if one else d
+    if d2.ndim != 2:
+        raise ValueError(f"delta_psi: expected shape (nt,) or (nr, nt), got {d.shape}")
+    t = as_times(t, d2.shape[1])
+    if not np.all(np.isfinite(d2)):
+        r, k = np.argwhere(~np.isfinite(d2))[0]
+        raise ValueError(f"delta_psi: value at row {r}, time sample {k} is {d2[r, k]}")
+    theta, C_p, R = check_circuit(theta, C_p, R, d2.shape[0])
+    uniform = is_uniform(t)
+    # the scan holds about four arrays of a block, the filter about two
+    row_bytes = d2.shape[1] * 8 * (2 if uniform else 4)
+    phi = np.empty_like(d2)
+    for sl in row_chunks(d2.shape[0], row_bytes, max_bytes):
+        phi[sl] = response(t, uniform, d2[sl], theta, C_p[sl], R[sl])
+    return phi[0] if one else phi
+
+
+def voltages(t, x, Q, ranges, theta, c, R, *, max_bytes: int = DEFAULT_MAX_BYTES) -> np.ndarray:
+    """One-way voltages of many electrode ranges at once.
+
+    Parameters
+    ----------
+    t : (nt,) array, s
+    x : (nx,) array, m
+        Stations, strictly increasing.
+    Q : (nx, nt) array, rad
+        Rotation field psi (paper layout), linear in x between stations.
+    ranges : (nr, 2) array, m
+        Electrode ends ``[x1, x2]``.
+    theta : float, N m/V
+    c : float, F/m
+        Capacitance per unit electrode length, ``C_p = c (x2 - x1)``.
+    R : float or (nr,) array, Ohm
+
+    Returns
+    -------
+    (nr, nt) array, V
+    """
+    x = as_stations(x)
+    Q = as_field(Q, x.size)
+    t = as_times(t, Q.shape[1])
+    r = as_ranges(x, ranges)
+    c = np.asarray(c, dtype=float)
+    if c.ndim != 0 or not math.isfinite(float(c)) or float(c) <= 0.0:
+        raise ValueError(
+            f"c: capacitance per length must be a positive finite scalar (F/m), got {c!r}"
+        )
+    theta, C_p, R = check_circuit(theta, float(c) * (r[:, 1] - r[:, 0]), R, r.shape[0])
+    out = np.empty((r.shape[0], t.size))
+    for sl in row_chunks(r.shape[0], t.size * 8 * 6, max_bytes):
+        out[sl] = one_way_voltage(
+            t, delta_rows(x, Q, r[sl]), theta, C_p[sl], R[sl], max_bytes=max_bytes
+        )
+    return out
+
+
+def voltage(t, x, Q, x1, x2, theta, c, R) -> np.ndarray:
+    """One-way voltage of the electrode ``[x1, x2]``.
+
+    Parameters
+    ----------
+    t : (nt,) array, s
+    x : (nx,) array, m
+    Q : (nx, nt) array, rad
+    x1, x2 : float, m
+        Electrode ends; between stations psi is interpolated linearly.
+    theta : float, N m/V
+    c : float, F/m
+    R : float, Ohm
+
+    Returns
+    -------
+    (nt,) array, V
+    """
+    x = as_stations(x)
+    x1, x2 = as_range(x, x1, x2, name="[x1, x2]")
+    return voltages(t, x, Q, [[x1, x2]], theta, c, R)[0]

@@ -1,0 +1,246 @@
+"""``python -m acc rank``: studies, outputs, provenance of constants, refusals."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import acc
+from acc import modes
+from acc.cli import build_parser, main
+from acc.output import write_files
+
+X = np.linspace(0.12, 0.7, 59)  # 1 cm stations: 0.1 m electrodes end on stations
+T = np.arange(0.0, 1.2, 5e-4)
+
+
+def field():
+    return modes.rotation_field(
+        X,
+        T,
+        clamp_x=0.12,
+        length=0.58,
+        amplitudes=[0.03, 0.01, 0.004],
+        phases=[0.0, 1.2, 2.5],
+        frequency=8.0,
+        rise_time=0.05,
+    )
+
+
+def write_npz(path, **overrides):
+    data = {"t": T, "s": X - 0.12, "psi": field().T}
+    data.update(overrides)
+    data = {k: v for k, v in data.items() if v is not None}
+    np.savez(path, **data)
+    return path
+
+
+def read_csv(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_tip_study(tmp_path, capsys):
+    npz = write_npz(tmp_path / "beam.npz")
+    code, out, err = run(["rank", str(npz), "--study", "tip", "--out", str(tmp_path / "o")], capsys)
+    assert code == 0, err
+    rows = read_csv(tmp_path / "o" / "ranking_tip.csv")
+    assert len(rows) == 19 + 5  # coverages + Algorithm 1 + two baselines + two exact
+    assert [int(r["rank_voltage"]) for r in rows] == list(range(1, 25))
+    peaks = [float(r["peak_voltage_V"]) for r in rows]
+    assert peaks == sorted(peaks, reverse=True)
+    coverages = sorted(float(r["coverage_percent"]) for r in rows if r["kind"] == "study")
+    np.testing.assert_allclose(coverages, np.arange(10, 101, 5), atol=1e-9)
+    choice = json.loads((tmp_path / "o" / "choice_tip.json").read_text())
+    assert choice["chosen"]["label"] == "Algorithm 1"
+    assert choice["chosen"]["x1_m"] == pytest.approx(acc.algorithm1(X, field(), 0.7))
+    assert choice["chosen"]["x2_m"] == pytest.approx(0.7)
+    assert choice["period_s"] == pytest.approx(0.125, rel=1e-3)
+    # no constant in the file: all three from the paper defaults, and said so
+    assert choice["parameters_not_from_npz"] == ["theta", "capacitance_per_length", "resistance"]
+    assert choice["circuit"]["theta_N_m_per_V"] == pytest.approx(-5.016e-3)
+    assert choice["circuit"]["capacitance_per_length_F_per_m"] == pytest.approx(2.6562e-4)
+    assert choice["circuit"]["resistance_Ohm"] == 5e4
+    assert set(choice["circuit"]["source"].values()) == {"default (paper value)"}
+    assert (tmp_path / "o" / "ranking_tip.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
+        "choice_tip.json",
+        "ranking_tip.csv",
+        "ranking_tip.png",
+    ]
+    assert "ACC range" in out
+
+
+def test_length_study_uses_algorithm2_and_the_x_mid_list(tmp_path, capsys):
+    npz = write_npz(tmp_path / "beam.npz")
+    code, _, err = run(["rank", str(npz), "--study", "length", "--out", str(tmp_path)], capsys)
+    assert code == 0, err
+    rows = read_csv(tmp_path / "ranking_length.csv")
+    mids = sorted(float(r["x_mid_m"]) for r in rows if r["kind"] == "study")
+    np.testing.assert_allclose(mids, acc.rank.PAPER_X_MID, atol=1e-12)
+    chosen = json.loads((tmp_path / "choice_length.json").read_text())["chosen"]
+    assert (chosen["x1_m"], chosen["x2_m"]) == pytest.approx(acc.algorithm2(X, field(), 0.1))
+    for r in rows:
+        assert float(r["length_m"]) == pytest.approx(0.1, abs=1e-9)
+
+
+def test_free_study_reports_the_exact_optimum(tmp_path, capsys):
+    npz = write_npz(
+        tmp_path / "beam.npz",
+        theta=np.float64(-4e-3),
+        capacitance_per_length=np.float64(3e-4),
+        resistance=np.float64(2e4),
+    )
+    code, _, err = run(
+        ["rank", str(npz), "--study", "free", "--out", str(tmp_path), "--min-length", "0.08"],
+        capsys,
+    )
+    assert code == 0, err
+    choice = json.loads((tmp_path / "choice_free.json").read_text())
+    assert choice["parameters_not_from_npz"] == []
+    assert set(choice["circuit"]["source"].values()) == {"npz"}
+    ex = acc.exact_optimum(T, X, field(), -4e-3, 3e-4, 2e4, min_length=0.08)
+    rows = {r["kind"]: r for r in read_csv(tmp_path / "ranking_free.csv")}
+    exact = rows["exact-voltage"]
+    assert (float(exact["x1_m"]), float(exact["x2_m"])) == pytest.approx(ex.by_voltage)
+    assert float(exact["peak_voltage_V"]) == pytest.approx(ex.peak_voltage, rel=1e-9)
+    # nothing beats it (the ACC row may tie with it when both pick the same range)
+    assert float(exact["peak_voltage_V"]) == max(float(r["peak_voltage_V"]) for r in rows.values())
+    acc_row = rows["acc"]
+    assert (float(acc_row["x1_m"]), float(acc_row["x2_m"])) == pytest.approx(
+        acc.free_optimum(X, field(), 0.08)
+    )
+    assert choice["exact_ranges_evaluated"] == ex.x1.size
+
+
+def test_options_override_and_axial_stations(tmp_path, capsys):
+    npz = write_npz(tmp_path / "beam.npz", s=None, axial=X, resistance=np.float64(2e4))
+    code, _, err = run(
+        [
+            "rank",
+            str(npz),
+            "--study",
+            "tip",
+            "--out",
+            str(tmp_path),
+            "--resistance",
+            "1e3",
+            "--coverage",
+            "20",
+            "50",
+        ],
+        capsys,
+    )
+    assert code == 0, err
+    choice = json.loads((tmp_path / "choice_tip.json").read_text())
+    assert choice["circuit"]["resistance_Ohm"] == 1e3
+    assert choice["circuit"]["source"]["resistance"] == "option"
+    assert choice["input"]["x_source"] == "axial"
+    assert len(read_csv(tmp_path / "ranking_tip.csv")) == 2 + 5
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"psi": None}, "missing key(s) psi"),
+        ({"psi": field()}, "key 'psi' has shape (59, 2400), expected (nt, ns) = (2400, 59)"),
+        (
+            {"psi": np.where(np.arange(59) == 4, np.nan, field().T)},
+            "holds nan at time sample 0, station 4",
+        ),
+        ({"t": T[::-1]}, "key 't' must increase strictly"),
+        ({"resistance": np.float64(-1.0)}, "key 'resistance' must be positive"),
+        ({"theta": np.array([1.0, 2.0])}, "key 'theta' must be one number"),
+    ],
+)
+def test_bad_npz_exits_with_one_line_and_writes_nothing(tmp_path, capsys, overrides, message):
+    npz = write_npz(tmp_path / "bad.npz", **overrides)
+    out_dir = tmp_path / "out"
+    code, out, err = run(["rank", str(npz), "--study", "tip", "--out", str(out_dir)], capsys)
+    assert code == 1
+    assert err.count("\n") == 1 and message in err and str(npz) in err
+    assert not out_dir.exists()
+
+
+def test_unreadable_inputs(tmp_path, capsys):
+    out_dir = tmp_path / "out"
+    np.save(tmp_path / "a.npy", np.zeros(3))
+    (tmp_path / "junk.npz").write_text("not a zip")
+    for path, message in [
+        (tmp_path / "none.npz", "no such file"),
+        (tmp_path / "a.npy", "single array"),
+        (tmp_path / "junk.npz", "cannot read"),
+    ]:
+        code, _, err = run(["rank", str(path), "--study", "free", "--out", str(out_dir)], capsys)
+        assert code == 1 and message in err and err.count("\n") == 1
+    assert not out_dir.exists()
+
+
+def test_a_motion_without_limit_cycle_writes_nothing(tmp_path, capsys):
+    growing = field() * np.exp(2.0 * T)[None, :]
+    npz = write_npz(tmp_path / "beam.npz", psi=growing.T)
+    code, _, err = run(["rank", str(npz), "--study", "tip", "--out", str(tmp_path / "o")], capsys)
+    assert code == 1 and "reached a limit cycle" in err and err.count("\n") == 1
+    assert not (tmp_path / "o").exists()
+
+
+def test_electrodes_outside_the_beam_are_refused(tmp_path, capsys):
+    npz = write_npz(tmp_path / "beam.npz")
+    code, _, err = run(
+        ["rank", str(npz), "--study", "length", "--out", str(tmp_path / "o"), "--x-mid", "0.15"],
+        capsys,
+    )
+    assert code == 1 and "x_mid: an electrode of 0.1 m centred at 0.15 m" in err
+
+
+def test_help_explains_every_option():
+    parser = build_parser()
+    rank = parser._subparsers._group_actions[0].choices["rank"]
+    text = rank.format_help()
+    for action in rank._actions:
+        assert action.help, action.dest
+        for opt in action.option_strings:
+            assert opt in text
+    proc = subprocess.run(
+        [sys.executable, "-m", "acc", "rank", "--help"], capture_output=True, text=True, check=True
+    )
+    for word in (
+        "--study",
+        "--clamp-x",
+        "--theta",
+        "--capacitance",
+        "--resistance",
+        "--length",
+        "--x-mid",
+        "--coverage",
+        "--min-length",
+        "--rtol",
+        "--min-periods",
+        "atomically",
+        "Exit status",
+    ):
+        assert word in proc.stdout
+
+
+def test_bad_option_values_exit_2(tmp_path):
+    for bad in (["--rtol", "2"], ["--resistance", "nan"], ["--min-periods", "0"]):
+        with pytest.raises(SystemExit) as info:
+            main(["rank", "x.npz", "--study", "tip", "--out", str(tmp_path), *bad])
+        assert info.value.code == 2
+
+
+def test_write_files_leaves_nothing_when_a_write_fails(tmp_path):
+    with pytest.raises(TypeError):
+        write_files(tmp_path, {"a.csv": b"1\n", "b.json": "not bytes"})
+    assert list(tmp_path.iterdir()) == []
+    paths = write_files(tmp_path, {"a.csv": b"1\n"})
+    assert [p.name for p in tmp_path.iterdir()] == ["a.csv"] and paths[0].read_bytes() == b"1\n"
