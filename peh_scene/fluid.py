@@ -56,7 +56,10 @@ class Fluid(_Section):
 
     density: PositiveFloat = Field(default=20.0, description="fluid density rho, kg/m^3")
     viscosity: PositiveFloat = Field(default=0.2, description="dynamic viscosity mu, Pa s")
-    inlet_velocity: PositiveFloat = Field(default=15.0, description="uniform inlet speed, m/s")
+    inlet_velocity: PositiveFloat = Field(
+        default=15.0,
+        description="inlet speed, m/s (uniform; turek_hron: mean of the parabolic profile)",
+    )
     geometry: Literal["channel", "turek_hron", "existing"] = Field(
         default="channel", description="built-in domain, or 'existing' for a case of one's own"
     )

@@ -1,0 +1,401 @@
+"""Build a complete pimpleFoam case for the beam from a scene.
+
+The case is built in a temporary sibling directory and renamed into place at the end,
+so a failed build leaves nothing half-written. Steps:
+
+1. geometry: blockMesh from the geometry module, then ``topoSet`` + ``createBaffles``
+   for zero-thickness beam patches;
+2. fields ``0/U``, ``0/p``, ``0/pointDisplacement`` (lumpedPointDisplacement on the
+   beam patches, zero on every other non-empty patch);
+3. the coupling (shared with cases one brings, see :mod:`.existing`):
+   ``system/lumpedPointMovement``, ``constant/dynamicMeshDict``, PIMPLE outer
+   correctors with moving mesh, the ``comms`` directory;
+4. checkMesh, whose failures are reported (and raise with ``strict``).
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from foamlib import FoamFieldFile, FoamFile
+
+from peh_scene import Scene
+from peh_scene.fluid import Fluid
+
+from .case import MANIFEST_NAME, FluidCase, Manifest
+from .checkmesh import check_mesh
+from .foam import run_utility
+from .geometry import Geometry, geometry_for
+from .geometry.base import Baffle
+from .lumped_point import LumpedAxis, lumped_locations, movement_dict
+from .traction import traction_functions
+
+__all__ = [
+    "build_case",
+    "BuildError",
+    "write_dict",
+    "write_coupling",
+    "forces_function",
+    "write_controls",
+]
+
+Progress = Callable[[str], None]
+
+
+class BuildError(RuntimeError):
+    """A case that cannot be built; the message names the field, file or value."""
+
+
+def write_dict(path: Path, entries: dict[str, Any]) -> None:
+    """Write (or update) the dictionary file ``path`` with ``entries`` through foamlib."""
+    with FoamFile(path) as f:
+        for key, value in entries.items():
+            f[key] = value
+
+
+def _copy_templates(case: Path) -> None:
+    root = Path(__file__).parent / "templates"
+    for sub in ("system", "constant"):
+        (case / sub).mkdir(parents=True, exist_ok=True)
+        for item in (root / sub).iterdir():
+            (case / sub / item.name).write_bytes(item.read_bytes())
+
+
+def _write_baffles(case: Path, baffles: list[Baffle], depth: float, tol: float) -> None:
+    actions: list[dict[str, Any]] = []
+    entries: dict[str, Any] = {}
+    for k, b in enumerate(baffles):
+        (x0, y0), (x1, y1) = b.start, b.end
+        if abs(x0 - x1) > tol and abs(y0 - y1) > tol:
+            raise BuildError(
+                f"baffle {b.upper}/{b.lower}: only axis-parallel segments are supported"
+            )
+        zone = f"baffle{k}"
+        lo = [min(x0, x1) - tol, min(y0, y1) - tol, -depth]
+        hi = [max(x0, x1) + tol, max(y0, y1) + tol, 2 * depth]
+        actions.append(
+            {
+                "name": zone,
+                "type": "faceSet",
+                "action": "new",
+                "source": "boxToFace",
+                "box": (lo, hi),
+            }
+        )
+        actions.append(
+            {
+                "name": zone,
+                "type": "faceZoneSet",
+                "action": "new",
+                "source": "setToFaceZone",
+                "faceSet": zone,
+            }
+        )
+        # Faces of the zone point from the owner (lower cell number) to the neighbour.
+        # blockMesh numbers the blocks below / left of the segment first, so the zone
+        # normal points to the left of start -> end and the master side is the lower one.
+        entries[zone] = {
+            "type": "faceZone",
+            "zoneName": zone,
+            "patches": {
+                "master": {"name": b.lower, "type": "wall"},
+                "slave": {"name": b.upper, "type": "wall"},
+            },
+        }
+    with FoamFile(case / "system/topoSetDict") as f:
+        f["actions"] = actions
+    with FoamFile(case / "system/createBafflesDict") as f:
+        f["internalFacesOnly"] = True
+        f["baffles"] = entries
+
+
+def _write_mesh(case: Path, geometry: Geometry, progress: Progress) -> None:
+    write_dict(case / "system/blockMeshDict", geometry.mesh.block_mesh_dict())
+    progress(f"blockMesh: {geometry.mesh.n_cells} cells")
+    run_utility("blockMesh", case)
+    if geometry.mesh.baffles:
+        ys = [v for xy in geometry.mesh.vertices for v in xy]
+        tol = 1e-7 * max(1.0, max(abs(v) for v in ys))
+        _write_baffles(case, geometry.mesh.baffles, geometry.mesh.depth, tol)
+        progress("topoSet + createBaffles: beam patches " + ", ".join(geometry.beam_patches))
+        run_utility("topoSet", case)
+        run_utility("createBaffles", case, ["-overwrite"])
+
+
+def _write_fields(case: Path, geometry: Geometry, fluid: Fluid) -> None:
+    (case / "0").mkdir(exist_ok=True)
+    u_in = [fluid.inlet_velocity, 0.0, 0.0]
+    zero = [0.0, 0.0, 0.0]
+    U: dict[str, Any] = {
+        geometry.inlet: {"type": "fixedValue", "value": u_in},
+        geometry.outlet: {"type": "zeroGradient"},
+    }
+    p: dict[str, Any] = {
+        geometry.inlet: {"type": "zeroGradient"},
+        geometry.outlet: {"type": "fixedValue", "value": 0.0},
+    }
+    for w in geometry.walls:
+        U[w] = {"type": "noSlip"}
+        p[w] = {"type": "zeroGradient"}
+    for b in geometry.beam_patches:
+        U[b] = {"type": "movingWallVelocity", "value": zero}
+        p[b] = {"type": "zeroGradient"}
+    U['"frontAndBack"'] = p['"frontAndBack"'] = {"type": "empty"}
+    with FoamFieldFile(case / "0/U") as f:
+        f.dimensions = [0, 1, -1, 0, 0, 0, 0]
+        f.internal_field = u_in
+        f.boundary_field = U
+    with FoamFieldFile(case / "0/p") as f:
+        f.dimensions = [0, 2, -2, 0, 0, 0, 0]
+        f.internal_field = 0.0
+        f.boundary_field = p
+
+
+def _parabolic_inlet(case: Path, geometry: Geometry, mean_speed: float) -> None:
+    """Replace the inlet's uniform U by the channel's parabolic profile of ``mean_speed``.
+
+    The inlet face centres come from OpenFOAM itself (``writeCellCentres``).
+    """
+    run_utility("postProcess", case, ["-func", "writeCellCentres", "-time", "0"])
+    centres = np.asarray(FoamFieldFile(case / "0/C").boundary_field[geometry.inlet]["value"])
+    for name in ("C", "Cx", "Cy", "Cz", "V"):
+        (case / "0" / name).unlink(missing_ok=True)
+    ys = [y for _x, y in geometry.mesh.vertices]
+    y0, y1 = min(ys), max(ys)
+    y = centres[:, 1]
+    u = 6.0 * mean_speed * (y - y0) * (y1 - y) / (y1 - y0) ** 2  # mean = mean_speed
+    values = np.zeros((y.size, 3))
+    values[:, 0] = u
+    with FoamFieldFile(case / "0/U") as f:
+        f["boundaryField"][geometry.inlet]["value"] = values
+
+
+#: Constraint patch types whose pointDisplacement must be of the same type.
+CONSTRAINT_TYPES = ("empty", "symmetry", "symmetryPlane", "wedge", "cyclic", "cyclicAMI")
+
+
+def patch_types(case: Path) -> dict[str, str]:
+    """Patch name -> type, from ``constant/polyMesh/boundary``."""
+    entries = FoamFile(case / "constant/polyMesh/boundary")[None]
+    return {name: str(d["type"]) for name, d in entries}
+
+
+def write_point_displacement(case: Path, beam_patches: list[str] | tuple[str, ...]) -> None:
+    """``0/pointDisplacement``: lumped-point motion on the beam, zero elsewhere.
+
+    Walls, inlets and outlets get fixed zero displacement (``slip`` let the wall points
+    drift off a straight wall in a sawtooth); constraint patches their own type.
+    """
+    boundary: dict[str, Any] = {}
+    for name, kind in patch_types(case).items():
+        if name in beam_patches:
+            boundary[name] = {"type": "lumpedPointDisplacement", "value": [0.0, 0.0, 0.0]}
+        elif kind in CONSTRAINT_TYPES:
+            boundary[name] = {"type": kind}
+        else:
+            boundary[name] = {"type": "fixedValue", "value": [0.0, 0.0, 0.0]}
+    with FoamFieldFile(case / "0/pointDisplacement") as f:
+        f.dimensions = [0, 1, 0, 0, 0, 0, 0]
+        f.internal_field = [0.0, 0.0, 0.0]
+        f.boundary_field = boundary
+        f["FoamFile"]["class"] = "pointVectorField"
+
+
+def forces_function(patches: list[str], rho: float, cofr: tuple[float, float, float]) -> dict:
+    """A ``forces`` function object on the beam patches, every time step."""
+    return {
+        "type": "forces",
+        "libs": ["forces"],
+        "writeControl": "timeStep",
+        "writeInterval": 1,
+        "patches": list(patches),
+        "p": "p",
+        "U": "U",
+        "rho": "rhoInf",
+        "rhoInf": float(rho),
+        "CofR": list(cofr),
+        "log": False,
+    }
+
+
+def write_controls(
+    case: Path,
+    fluid: Fluid,
+    end_time: float,
+    functions: dict[str, Any],
+) -> None:
+    """``system/controlDict`` and the PIMPLE section of ``system/fvSolution``."""
+    with FoamFile(case / "system/controlDict") as f:
+        f["application"] = "pimpleFoam"
+        f["libs"] = ["lumpedPointMotion", "fvMotionSolvers", "forces"]
+        f["startFrom"] = "startTime"
+        f["startTime"] = 0
+        f["stopAt"] = "endTime"
+        f["endTime"] = float(end_time)
+        f["deltaT"] = float(fluid.dt)
+        f["writeControl"] = "adjustableRunTime"
+        f["writeInterval"] = float(fluid.write_interval)
+        f["purgeWrite"] = 0
+        f["writeFormat"] = "binary"
+        f["writePrecision"] = 10
+        f["writeCompression"] = False
+        f["timeFormat"] = "general"
+        f["timePrecision"] = 8
+        f["runTimeModifiable"] = False
+        f["adjustTimeStep"] = False
+        f["functions"] = functions
+    with FoamFile(case / "system/fvSolution") as f:
+        pimple = f["PIMPLE"]
+        pimple["nOuterCorrectors"] = int(fluid.outer_correctors)
+        pimple["nCorrectors"] = int(fluid.correctors)
+        pimple["nNonOrthogonalCorrectors"] = int(fluid.non_orthogonal_correctors)
+        pimple["moveMeshOuterCorrectors"] = True
+        for field in ("p", "U"):
+            pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
+
+
+def write_coupling(
+    case: Path,
+    beam_patches: list[str] | tuple[str, ...],
+    axis: LumpedAxis,
+    s: Any,
+    density: float,
+) -> None:
+    """What any case needs to move with the beam: motion solver, coupler, comms dir."""
+    with FoamFile(case / "constant/dynamicMeshDict") as f:
+        f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
+        f["motionSolverLibs"] = ["fvMotionSolvers"]
+        f["solver"] = "displacementLaplacian"
+        f["displacementLaplacianCoeffs"] = {
+            "diffusivity": ("quadratic", "inverseDistance", list(beam_patches))
+        }
+    write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
+    write_point_displacement(case, beam_patches)
+    (case / "comms").mkdir(exist_ok=True)
+    (case / "case.foam").touch()
+
+
+def _refinement(fluid: Fluid) -> float:
+    """Cells per direction relative to the coarse level of the fluid's geometry."""
+    from .geometry import COARSE_CELLS_ALONG_BEAM, MESH_LEVELS
+
+    if fluid.cells_along_beam is not None:
+        return fluid.cells_along_beam / COARSE_CELLS_ALONG_BEAM[fluid.geometry]
+    return MESH_LEVELS[fluid.mesh]
+
+
+def build_case(
+    scene: Scene,
+    out: str | Path,
+    *,
+    end_time: float | None = None,
+    overwrite: bool = False,
+    strict: bool = False,
+    progress: Progress | None = None,
+) -> FluidCase:
+    """Write a pimpleFoam case for ``scene`` into the directory ``out``.
+
+    Parameters
+    ----------
+    scene : a scene with a ``fluid`` section
+    out : case directory to create
+    end_time : simulation end, s (default: ``scene.time.end``, else 1 s; a run may
+        change it)
+    overwrite : replace an existing ``out``
+    strict : raise when checkMesh reports a failed check
+    progress : called with one line per step (default: silent)
+
+    Returns
+    -------
+    FluidCase
+        With ``mesh_report`` set to the checkMesh result.
+
+    Raises
+    ------
+    BuildError
+        When the scene has no fluid section, ``out`` exists, the beam does not fit the
+        geometry, or (``strict``) the mesh fails checkMesh.
+    FoamError
+        When an OpenFOAM utility fails (the message has the tail of its log).
+    """
+    say = progress or (lambda _line: None)
+    fluid = scene.fluid
+    if fluid is None:
+        raise BuildError("scene has no 'fluid' section: nothing to build")
+    out = Path(out).resolve()
+    if out.exists() and not overwrite:
+        raise BuildError(f"{out}: exists (use --overwrite to replace it)")
+    if fluid.geometry == "existing":
+        from .existing import build_existing
+
+        return build_existing(scene, out, end_time=end_time, overwrite=overwrite, progress=say)
+
+    beam = scene.beam
+    try:
+        geometry = geometry_for(scene, _refinement(fluid))
+    except ValueError as exc:
+        raise BuildError(f"fluid.geometry '{fluid.geometry}': {exc}") from None
+    if end_time is None:
+        end_time = scene.time.end if scene.time is not None else 1.0
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
+    try:
+        say(f"building {geometry.description} in {out}")
+        _copy_templates(tmp)
+        functions = {
+            "beamForces": forces_function(
+                list(geometry.beam_patches), fluid.density, (*beam.clamp, 0.5 * geometry.mesh.depth)
+            )
+        }
+        if fluid.viscous_traction:
+            functions.update(traction_functions(list(geometry.beam_patches)))
+        write_controls(tmp, fluid, end_time, functions)
+        _write_mesh(tmp, geometry, say)
+        _write_fields(tmp, geometry, fluid)
+        if geometry.inlet_profile == "parabolic":
+            say("parabolic inlet profile")
+            _parabolic_inlet(tmp, geometry, fluid.inlet_velocity)
+        with FoamFile(tmp / "constant/transportProperties") as f:
+            f["nu"] = fluid.viscosity / fluid.density
+        s = lumped_locations(
+            beam.length, beam.elements, geometry.cells_along_beam, fluid.lumped_points
+        )
+        depth = geometry.mesh.depth
+        axis = LumpedAxis(tuple(beam.clamp), beam.direction, 0.5 * depth)
+        write_coupling(tmp, geometry.beam_patches, axis, s, fluid.density)
+        say("checkMesh")
+        report = check_mesh(tmp)
+        say(report.summary())
+        if strict and not report.ok:
+            raise BuildError(f"checkMesh failed on the new mesh:\n{report.summary()}")
+        Manifest(
+            geometry=geometry.name,
+            description=geometry.description,
+            beam_patches=list(geometry.beam_patches),
+            depth=depth,
+            origin=tuple(beam.clamp),
+            direction=beam.direction,
+            z=0.5 * depth,
+            s=[float(v) for v in s],
+            density=fluid.density,
+            viscosity=fluid.viscosity,
+            inlet_velocity=fluid.inlet_velocity,
+            dt=fluid.dt,
+            cells=report.cells if report.cells > 0 else geometry.mesh.n_cells,
+            viscous_traction=fluid.viscous_traction,
+        ).write(tmp / MANIFEST_NAME)
+        if out.exists():
+            shutil.rmtree(out)
+        tmp.rename(out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    case = FluidCase(out)
+    report.log = out / "log.checkMesh"
+    case.mesh_report = report
+    return case

@@ -1,0 +1,152 @@
+"""The external side of OpenFOAM's file coupler: lock file, atomic writes, whose turn.
+
+Protocol (``comms/`` of the case, OpenFOAM being the master):
+
+* OpenFOAM writes ``forces.out``, then removes ``OpenFOAM.lock`` and polls until the lock
+  exists again: no lock = our turn.
+* We read ``forces.out``, write ``positions.in`` (temp name + rename) and create the lock
+  (temp name + rename) with ``status=openfoam``: OpenFOAM's turn.
+* OpenFOAM's first hand-over also writes forces.out and then removes the lock; if there
+  were no lock at start, "no lock" would not mean our turn (a half-written forces.out
+  was seen at start-up, and a fast reply's lock removed by OpenFOAM). So we take the
+  lock before OpenFOAM starts (:meth:`FileExchange.reset`), and still accept only a
+  complete ``forces.out``.
+* At the end we write ``status=done`` into the lock so neither side waits for ever.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+from .lumped_point import ForcesOut, MotionFormatError, read_forces
+
+__all__ = ["FileExchange", "ExchangeTimeout", "atomic_write"]
+
+LOCK = "OpenFOAM.lock"
+FORCES = "forces.out"
+POSITIONS = "positions.in"
+
+
+class ExchangeTimeout(TimeoutError):
+    """OpenFOAM did not hand over within the allowed time."""
+
+
+def atomic_write(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that a reader sees the old file or the new, never half."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+class FileExchange:
+    """Our side of one ``comms`` directory.
+
+    Parameters
+    ----------
+    comms : the comms directory (created by the case builder)
+    poll : seconds between checks while waiting
+    """
+
+    def __init__(self, comms: Path, poll: float = 5e-5):
+        self.comms = Path(comms)
+        self.poll = poll
+        self.lock = self.comms / LOCK
+        self.forces_path = self.comms / FORCES
+        self.positions_path = self.comms / POSITIONS
+        self._last: tuple[int, int, str] | None = None  # (mtime_ns, size, text) of last read
+        self._handed_over = False  # True once we created the lock (OpenFOAM's turn)
+        #: wall-clock times (time.time(), s) at which the lock was handed over, when
+        #: ``record`` is set (for measuring the round trip from OpenFOAM's side)
+        self.record = False
+        self.sent_at: list[float] = []
+
+    def reset(self) -> None:
+        """Remove the files of a previous run and take the lock (before OpenFOAM starts).
+
+        OpenFOAM's first hand-over writes forces.out and then removes the lock. Without a
+        lock at start, a fast reply could create the lock before that removal, which would
+        then delete it: the reply would be lost and the same forces read twice. With the
+        lock taken beforehand, "no lock" means our turn from the very first exchange.
+        """
+        self.comms.mkdir(parents=True, exist_ok=True)
+        for name in (LOCK, FORCES, POSITIONS, "movement.log"):
+            (self.comms / name).unlink(missing_ok=True)
+        atomic_write(self.lock, "status=openfoam\n")
+        self._last = None
+        self._handed_over = True
+
+    def _try_read(self) -> ForcesOut | None:
+        """``forces.out`` when it is our turn and the file is new and complete, else None."""
+        if self.lock.exists():
+            return None
+        try:
+            st = os.stat(self.forces_path)
+            text = self.forces_path.read_text()
+        except FileNotFoundError:
+            return None
+        if not self._handed_over and self._last is not None:
+            # nothing handed over since the last read: only a different file is news
+            if (st.st_mtime_ns, st.st_size, text) == self._last:
+                return None
+        try:
+            out = read_forces(text, str(self.forces_path))
+        except MotionFormatError:
+            return None  # half-written; read again at the next poll
+        self._last = (st.st_mtime_ns, st.st_size, text)
+        self._handed_over = False
+        return out
+
+    def wait_forces(
+        self,
+        alive: Callable[[], None] | None = None,
+        timeout: float = 3600.0,
+        expected: float = 0.0,
+    ) -> ForcesOut:
+        """Wait for our turn and return the forces OpenFOAM just wrote.
+
+        Parameters
+        ----------
+        alive : called between polls; raises when OpenFOAM has failed
+        timeout : s
+        expected : s that OpenFOAM's turn is expected to take: most of it is slept in
+            one go, the rest polled every ``poll`` s (short latency, few wake-ups)
+
+        Raises
+        ------
+        ExchangeTimeout
+            After ``timeout`` seconds without a hand-over.
+        """
+        t0 = time.monotonic()
+        checks = 0
+        if expected > 0 and self._handed_over:
+            time.sleep(0.8 * expected)
+        while True:
+            out = self._try_read()
+            if out is not None:
+                return out
+            checks += 1
+            if alive is not None and checks % 64 == 0:
+                alive()
+            if time.monotonic() - t0 > timeout:
+                raise ExchangeTimeout(
+                    f"{self.comms}: no forces from OpenFOAM within {timeout:g} s "
+                    f"(lock {'present' if self.lock.exists() else 'absent'})"
+                )
+            time.sleep(self.poll)
+
+    def send(self, positions_text: str) -> None:
+        """Write ``positions.in`` and hand the turn to OpenFOAM."""
+        atomic_write(self.positions_path, positions_text)
+        self._handed_over = True
+        atomic_write(self.lock, "status=openfoam\n")
+        if self.record:
+            self.sent_at.append(time.time())
+
+    def done(self) -> None:
+        """Tell OpenFOAM that we are finished (``status=done`` in the lock)."""
+        if self.comms.is_dir():
+            atomic_write(self.lock, "status=done\n")

@@ -1,0 +1,106 @@
+"""Default domain: a 2D channel with the beam as a zero-thickness baffle on its axis.
+
+Our choice (the paper gives no fluid domain). Uniform inlet on the left, zero-pressure
+outlet on the right, no-slip walls at the bottom and top; the beam runs from the clamp
+to the tip along +x and is cut into the mesh as two wall patches sharing points,
+``flapTop`` (fluid above) and ``flapBottom`` (fluid below). Six blocks::
+
+    y_top    +--------+-----------------+------------------+
+             |   0    |        1        |        2         |
+    y_beam   +--------+=================+------------------+   (==== the beam)
+             |   3    |        4        |        5         |
+    y_bottom +--------+-----------------+------------------+
+           x_inlet  x_clamp          x_tip              x_outlet
+
+Cells are uniform along the beam and graded geometrically towards it in the other
+blocks. The coarse level has 40 cells along the beam and 4416 cells in all; each level
+multiplies the cells per direction by sqrt(2) (``MESH_LEVELS``).
+"""
+
+from __future__ import annotations
+
+from .base import Baffle, Block, BlockMesh2D, Geometry, Patch
+
+__all__ = ["channel", "COARSE_CELLS"]
+
+#: Coarse-level cell counts: upstream, along the beam, downstream, each half-height.
+COARSE_CELLS = {"upstream": 12, "beam": 40, "downstream": 40, "half_height": 24}
+
+#: Expansion ratios (largest cell / cell next to the beam) of the graded blocks.
+GRADING = {"upstream": 4.0, "downstream": 4.0, "transverse": 3.0}
+
+
+def channel(
+    clamp: tuple[float, float],
+    length: float,
+    x_inlet: float,
+    x_outlet: float,
+    y_bottom: float,
+    y_top: float,
+    refinement: float = 1.0,
+    depth: float = 0.01,
+) -> Geometry:
+    """The channel around a beam lying along +x.
+
+    Parameters
+    ----------
+    clamp : (x, y) of the clamped end, m
+    length : beam length, m (the tip is at clamp + (length, 0))
+    x_inlet, x_outlet, y_bottom, y_top : channel bounds, m
+    refinement : cells per direction relative to the coarse level (1, sqrt 2, 2, ...)
+    depth : extrusion thickness in z, m
+
+    Raises
+    ------
+    ValueError
+        When the beam does not lie strictly inside the channel.
+    """
+    xc, yc = clamp
+    xt = xc + length
+    problems = []
+    if not x_inlet < xc:
+        problems.append(f"x_inlet={x_inlet} must lie upstream of the clamp x={xc}")
+    if not xt < x_outlet:
+        problems.append(f"x_outlet={x_outlet} must lie downstream of the tip x={xt:g}")
+    if not y_bottom < yc < y_top:
+        problems.append(
+            f"the beam at y={yc} must lie between y_bottom={y_bottom} and y_top={y_top}"
+        )
+    if problems:
+        raise ValueError("channel: " + "; ".join(problems))
+
+    def n(key: str) -> int:
+        return max(2, round(COARSE_CELLS[key] * refinement))
+
+    xs = (x_inlet, xc, xt, x_outlet)
+    ys = (y_bottom, yc, y_top)
+    mesh = BlockMesh2D(depth=depth)
+    v = [[mesh.add_vertex(x, y) for x in xs] for y in ys]  # v[j][i]
+    nx = (n("upstream"), n("beam"), n("downstream"))
+    gx = (1.0 / GRADING["upstream"], 1.0, GRADING["downstream"])
+    ny = n("half_height")
+    gy = (1.0 / GRADING["transverse"], GRADING["transverse"])
+    for j in range(2):
+        for i in range(3):
+            corners = (v[j][i], v[j][i + 1], v[j + 1][i + 1], v[j + 1][i])
+            mesh.blocks.append(Block(corners, (nx[i], ny), (gx[i], gy[j])))
+    mesh.patches = [
+        Patch("inlet", "patch", ((v[2][0], v[1][0]), (v[1][0], v[0][0]))),
+        Patch("outlet", "patch", ((v[0][3], v[1][3]), (v[1][3], v[2][3]))),
+        Patch("bottom", "wall", tuple((v[0][i], v[0][i + 1]) for i in range(3))),
+        Patch("top", "wall", tuple((v[2][i + 1], v[2][i]) for i in range(3))),
+    ]
+    mesh.baffles = [Baffle((xc, yc), (xt, yc), upper="flapTop", lower="flapBottom")]
+    return Geometry(
+        name="channel",
+        mesh=mesh,
+        inlet="inlet",
+        outlet="outlet",
+        walls=("bottom", "top"),
+        beam_patches=("flapTop", "flapBottom"),
+        cells_along_beam=nx[1],
+        description=(
+            f"channel x [{x_inlet:g}, {x_outlet:g}] y [{y_bottom:g}, {y_top:g}] m, "
+            f"baffle beam ({xc:g}, {yc:g}) -> ({xt:g}, {yc:g}) m, {mesh.n_cells} cells"
+        ),
+    )

@@ -1,0 +1,169 @@
+"""The Turek-Hron FSI benchmark domain: a rigid cylinder with a thin flag behind it.
+
+Turek & Hron (2006): channel 2.5 x 0.41 m, cylinder of radius 0.05 m centred 0.2 m from
+the inlet and 0.2 m from the bottom wall, flag 0.35 x 0.02 m attached to the cylinder's
+downstream side, parabolic inlet profile of the given mean speed. Here the flag is the
+beam: its root is the scene's clamp and its length the beam length, and the cylinder and
+channel are placed around it in the benchmark's proportions (with the clamp at
+(0.2 + sqrt(0.05^2 - 0.01^2), 0.2) and length 0.35 + 0.05 - sqrt(0.05^2 - 0.01^2) the
+domain is the benchmark's exactly). The flag's three faces are the beam patches
+``flagTop``, ``flagBottom`` and ``flagTip``; the cylinder is the fixed wall ``cylinder``.
+
+Blocks: an O-grid ring of five blocks around the cylinder inside a square box (the flag
+root cuts the ring on the right), then a structured channel around the box and the flag::
+
+    +------+--------+-----------+-------------------+
+    |      |        |           |                   |
+    +------+--------+-----------+-------------------+
+    |      | ring   |           |                   |
+    |      |  ( )====================  flag         |
+    |      |        |           |                   |
+    +------+--------+-----------+-------------------+
+    |      |        |           |                   |
+    +------+--------+-----------+-------------------+
+"""
+
+from __future__ import annotations
+
+import math
+
+from .base import Block, BlockMesh2D, Geometry, Patch
+
+__all__ = ["turek_hron", "RADIUS", "THICKNESS"]
+
+RADIUS = 0.05  #: cylinder radius, m
+THICKNESS = 0.02  #: flag thickness, m
+BOX = 0.1  #: half-width of the square box around the cylinder, m
+UPSTREAM, DOWNSTREAM = 0.2, 2.3  #: channel ends from the cylinder centre, m
+BELOW, ABOVE = 0.2, 0.21  #: channel walls from the cylinder centre, m
+
+#: Coarse-level cells: quarter arc, flag-side arc, flag thickness, radial, along the flag
+#: (box to tip), wake, below, above, upstream of the box.
+COARSE = {"q": 12, "r": 6, "t": 2, "rad": 8, "f": 16, "w": 40, "b": 6, "a": 6, "u": 6}
+
+
+def turek_hron(
+    clamp: tuple[float, float], length: float, refinement: float = 1.0, depth: float = 0.01
+) -> Geometry:
+    """The benchmark domain around a flag from ``clamp`` (its root on the cylinder) along +x.
+
+    Parameters
+    ----------
+    clamp : (x, y) of the flag root on the cylinder surface, m
+    length : flag length from the root to the tip, m
+    refinement : cells per direction relative to the coarse level
+    depth : extrusion thickness in z, m
+
+    Raises
+    ------
+    ValueError
+        When the flag does not reach beyond the box around the cylinder.
+    """
+    h = THICKNESS / 2
+    root = math.sqrt(RADIUS**2 - h**2)
+    cx, cy = clamp[0] - root, clamp[1]
+    x_tip = clamp[0] + length
+    if not x_tip > cx + BOX + 0.01:
+        raise ValueError(
+            f"the flag tip x={x_tip:g} must lie beyond the box around the cylinder "
+            f"(x > {cx + BOX + 0.01:g}); beam.length={length} is too short"
+        )
+
+    def n(key: str) -> int:
+        return max(1, round(COARSE[key] * refinement))
+
+    m = BlockMesh2D(depth=depth)
+    V = m.add_vertex
+
+    def on_circle(deg: float) -> tuple[float, float]:
+        a = math.radians(deg)
+        return (cx + RADIUS * math.cos(a), cy + RADIUS * math.sin(a))
+
+    def arc_mid(deg0: float, deg1: float) -> tuple[float, float]:
+        return on_circle(0.5 * (deg0 + deg1))
+
+    ang = math.degrees(math.asin(h / RADIUS))
+    # cylinder points
+    c_at = V(*on_circle(ang))  # flag root, top
+    c45, c135, c225, c315 = (V(*on_circle(d)) for d in (45, 135, 225, 315))
+    c_ab = V(*on_circle(-ang))  # flag root, bottom
+    # box points
+    x0, x1 = cx - BOX, cx + BOX
+    y0, y1 = cy - BOX, cy + BOX
+    b_ll, b_lr, b_ur, b_ul = V(x0, y0), V(x1, y0), V(x1, y1), V(x0, y1)
+    b_rt, b_rb = V(x1, cy + h), V(x1, cy - h)
+    # ring blocks (radial direction = second index: cylinder -> box)
+    ring = [
+        ((c45, c135), (b_ur, b_ul), 45, 135, "q"),
+        ((c135, c225), (b_ul, b_ll), 135, 225, "q"),
+        ((c225, c315), (b_ll, b_lr), 225, 315, "q"),
+        ((c315, c_ab), (b_lr, b_rb), 315, 360 - ang, "r"),
+        ((c_at, c45), (b_rt, b_ur), ang, 45, "r"),
+    ]
+    for (a0, a1), (o0, o1), d0, d1, key in ring:
+        m.blocks.append(Block((a1, a0, o0, o1), (n(key), n("rad"))))
+        m.arcs.append(((a0, a1), arc_mid(d0, d1)))
+    # channel grid outside the box
+    xs = [cx - UPSTREAM, x0, x1, x_tip, cx + DOWNSTREAM]
+    ys = [cy - BELOW, y0, cy - h, cy + h, y1, cy + ABOVE]
+    grid: dict[tuple[int, int], int] = {
+        (1, 1): b_ll, (2, 1): b_lr, (2, 2): b_rb, (2, 3): b_rt, (2, 4): b_ur, (1, 4): b_ul,
+    }  # fmt: skip
+
+    def g(i: int, j: int) -> int:
+        if (i, j) not in grid:
+            grid[(i, j)] = V(xs[i], ys[j])
+        return grid[(i, j)]
+
+    # columns: upstream, box, box to tip, wake; rows: below, y0..-h, flag, +h..y1, above
+    nx = [n("u"), n("q"), n("f"), n("w")]
+    ny = [n("b"), n("r"), n("t"), n("r"), n("a")]
+    wake = 4.0  # expansion ratio along the wake
+
+    def block(i0: int, j0: int, i1: int, j1: int, cells: tuple[int, int], gx: float = 1.0):
+        corners = (g(i0, j0), g(i1, j0), g(i1, j1), g(i0, j1))
+        m.blocks.append(Block(corners, cells, (gx, 1.0)))
+
+    block(0, 0, 1, 1, (nx[0], ny[0]))
+    block(0, 1, 1, 4, (nx[0], n("q")))  # left of the box, over its whole height
+    block(0, 4, 1, 5, (nx[0], ny[4]))
+    block(1, 0, 2, 1, (nx[1], ny[0]))  # below and above the box
+    block(1, 4, 2, 5, (nx[1], ny[4]))
+    for j in (0, 1, 3, 4):  # beside the flag (row 2 is the flag)
+        block(2, j, 3, j + 1, (nx[2], ny[j]))
+    for j in range(5):
+        block(3, j, 4, j + 1, (nx[3], ny[j]), wake)
+    # patches (edges with the domain on their left)
+    inlet = [(g(0, 5), g(0, 4)), (g(0, 4), g(0, 1)), (g(0, 1), g(0, 0))]
+    outlet = [(g(4, j), g(4, j + 1)) for j in range(5)]
+    bottom = [(g(i, 0), g(i + 1, 0)) for i in range(4)]
+    top = [(g(i + 1, 5), g(i, 5)) for i in range(4)]
+    cylinder = [(c135, c45), (c225, c135), (c315, c225), (c_ab, c315), (c45, c_at)]
+    flag_top = [(g(3, 3), g(2, 3)), (b_rt, c_at)]
+    flag_bottom = [(c_ab, b_rb), (g(2, 2), g(3, 2))]
+    flag_tip = [(g(3, 2), g(3, 3))]
+    m.patches = [
+        Patch("inlet", "patch", tuple(inlet)),
+        Patch("outlet", "patch", tuple(outlet)),
+        Patch("bottom", "wall", tuple(bottom)),
+        Patch("top", "wall", tuple(top)),
+        Patch("cylinder", "wall", tuple(cylinder)),
+        Patch("flagTop", "wall", tuple(flag_top)),
+        Patch("flagBottom", "wall", tuple(flag_bottom)),
+        Patch("flagTip", "wall", tuple(flag_tip)),
+    ]
+    return Geometry(
+        name="turek_hron",
+        mesh=m,
+        inlet="inlet",
+        outlet="outlet",
+        walls=("bottom", "top", "cylinder"),
+        beam_patches=("flagTop", "flagBottom", "flagTip"),
+        cells_along_beam=n("f") + n("rad"),
+        description=(
+            f"Turek-Hron: cylinder r={RADIUS} at ({cx:.4g}, {cy:.4g}) m, flag {length:.4g} x "
+            f"{THICKNESS} m, channel {UPSTREAM + DOWNSTREAM:g} x {BELOW + ABOVE:g} m, "
+            f"{m.n_cells} cells"
+        ),
+        inlet_profile="parabolic",
+    )

@@ -1,0 +1,500 @@
+"""One running pimpleFoam and our side of its file exchange.
+
+Typical use by a coupling driver::
+
+    with FluidRun(case_dir, end_time=0.5) as fluid:
+        while (ex := fluid.wait_forces()) is not None:
+            points, angles = beam.respond(ex)        # (n, 2) m and (n,) rad
+            fluid.send_motion(points, angles)
+
+Each exchange happens at the start of one PIMPLE outer corrector (``moveMeshOuterCorrectors
+yes``): the forces are those of the pressure field solved with the motion sent at the
+previous exchange; the motion sent now is used for this corrector. The first exchange of
+a time step (``new_step``) carries the converged forces of the previous step. PIMPLE's own
+residual control ends the outer loop, so the driver learns that a step is over from the
+next exchange's ``new_step``; ``wait_forces`` returns ``None`` once pimpleFoam has reached
+its end time.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import time
+import weakref
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+import numpy as np
+from foamlib import FoamFile
+
+from .case import FluidCase
+from .exchange import ExchangeTimeout, FileExchange
+from .foam import FoamError, foam_env, log_tail
+from .lumped_point import format_positions
+from .shim import find_shim, warn_no_shim
+from .traction import TractionSampler
+
+__all__ = ["FluidRun", "Exchange", "Timings", "FluidFailed", "FluidDiverged"]
+
+
+class FluidFailed(FoamError):
+    """pimpleFoam stopped (exit code, FOAM FATAL) or stopped answering."""
+
+
+class FluidDiverged(FluidFailed):
+    """The fluid solution blew up: NaN forces, Courant number or continuity errors."""
+
+
+@dataclass(frozen=True)
+class Exchange:
+    """One hand-over from OpenFOAM.
+
+    Attributes
+    ----------
+    time : simulation time of the step being solved, s
+    time_index : OpenFOAM's time index of that step
+    corrector : outer-corrector index within the step (0 at ``new_step``)
+    new_step : first exchange of a new time step
+    forces : (n, 2) pressure force at each lumped point, (x, z) of the beam plane, N/m
+        (per metre of width)
+    moments : (n,) pressure moment about each lumped point, counterclockwise, N m/m
+    traction : (n, 2) viscous force at each lumped point, N/m, of the previous time step
+        (``None`` unless the scene asked for viscous traction)
+    """
+
+    time: float
+    time_index: int
+    corrector: int
+    new_step: bool
+    forces: np.ndarray
+    moments: np.ndarray
+    traction: np.ndarray | None = None
+
+
+@dataclass
+class Timings:
+    """Wall time of a run by part, s.
+
+    Attributes
+    ----------
+    startup : from ``start()`` to the first hand-over (mesh and fields read, first solve)
+    fluid : OpenFOAM's turns: from our hand-over to its next one (solve + its file I/O)
+    exchange_io : our reading, parsing and writing of the exchange files
+    external : between our reading the forces and our sending the motion (the beam side;
+        OpenFOAM waits)
+    exchanges : number of hand-overs
+    steps : number of time steps begun
+    """
+
+    startup: float = 0.0
+    fluid: float = 0.0
+    exchange_io: float = 0.0
+    external: float = 0.0
+    exchanges: int = 0
+    steps: int = 0
+    per_exchange_fluid: list[float] = field(default_factory=list, repr=False)
+
+    def as_dict(self) -> dict[str, float]:
+        return {
+            "startup_s": self.startup,
+            "fluid_s": self.fluid,
+            "exchange_io_s": self.exchange_io,
+            "external_s": self.external,
+            "exchanges": self.exchanges,
+            "steps": self.steps,
+        }
+
+
+_SHM = "/dev/shm"
+_NUMBER = rb"([-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|nan|inf))"
+_COURANT = re.compile(rb"Courant Number mean: \S+ max: " + _NUMBER)
+_CONTINUITY = re.compile(rb"time step continuity errors : sum local = " + _NUMBER)
+
+
+def _die_with_parent() -> None:  # pragma: no cover - runs in the child
+    """Child side of Popen: get SIGTERM when the Python process dies (Linux prctl)."""
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def _stop(proc: subprocess.Popen, grace: float = 5.0) -> None:
+    """Terminate ``proc`` and its process group, then kill it if it lingers."""
+    if proc.poll() is not None:
+        return
+    try:
+        os.killpg(proc.pid, signal.SIGTERM)
+    except ProcessLookupError:
+        return
+    try:
+        proc.wait(timeout=grace)
+    except subprocess.TimeoutExpired:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        proc.wait()
+
+
+class FluidRun:
+    """Owner of one pimpleFoam process on a case built for the coupling.
+
+    Parameters
+    ----------
+    case : case directory (or :class:`FluidCase`)
+    end_time : simulation end, s (default: as in system/controlDict)
+    n_outer : maximum outer correctors per step (default: as in system/fvSolution)
+    clean : remove time directories after 0 and postProcessing/ before starting
+    timeout : s to wait for a hand-over on either side before giving up
+    max_courant : Courant number beyond which the run counts as diverged
+    max_continuity : "sum local" continuity error beyond which it counts as diverged
+    use_shim : preload the poll shim (``None``: when it is built; warns once if not)
+    log : pimpleFoam's log (default: ``<case>/log.pimpleFoam``)
+    wrapper : command prepended to pimpleFoam's (e.g. ``["strace", ...]`` to trace it)
+    comms : exchange directory: "case" (``<case>/comms``), "memory" (a fresh directory in
+        /dev/shm, removed at the end; a rename on ext4 costs about a millisecond, on tmpfs
+        a tenth of that), or "auto" (memory when /dev/shm is writable)
+    """
+
+    def __init__(
+        self,
+        case: str | Path | FluidCase,
+        *,
+        end_time: float | None = None,
+        n_outer: int | None = None,
+        clean: bool = True,
+        timeout: float = 3600.0,
+        max_courant: float = 50.0,
+        max_continuity: float = 1e-2,
+        use_shim: bool | None = None,
+        log: str | Path | None = None,
+        comms: str = "auto",
+        wrapper: list[str] | None = None,
+    ):
+        self.case = case if isinstance(case, FluidCase) else FluidCase(case)
+        m = self.case.manifest
+        self.n_points = self.case.n_points
+        self.depth = m.depth
+        self.centre = m.axis.centre
+        self.end_time = end_time
+        self.n_outer = n_outer
+        self.clean = clean
+        self.timeout = timeout
+        self.max_courant = max_courant
+        self.max_continuity = max_continuity
+        if use_shim is None:
+            use_shim = find_shim() is not None
+            if not use_shim:
+                warn_no_shim()
+        self.shim = find_shim() if use_shim else None
+        if use_shim and self.shim is None:
+            raise FileNotFoundError("use_shim=True but the poll shim is not built")
+        self.log_path = Path(log) if log is not None else self.case.path / "log.pimpleFoam"
+        if comms not in ("auto", "case", "memory"):
+            raise ValueError(f"comms must be 'auto', 'case' or 'memory', got {comms!r}")
+        if comms == "auto":
+            comms = "memory" if os.access(_SHM, os.W_OK) else "case"
+        self.comms_mode = comms
+        self.wrapper = list(wrapper or [])
+        self.exchange = FileExchange(self.case.comms)
+        self.timings = Timings()
+        self.proc: subprocess.Popen | None = None
+        self.max_courant_seen = 0.0
+        self.max_continuity_seen = 0.0
+        self._log_fh: IO[bytes] | None = None
+        self._log_pos = 0
+        self._t_start = 0.0
+        self._t_sent: float | None = None
+        self._t_read = 0.0
+        self._time_index = -1
+        self._corrector = 0
+        self._finalizer: weakref.finalize | None = None
+        self._points = self.case.rest_points()
+        self.traction = (
+            TractionSampler(self.case.path, m.beam_patches, m.density)
+            if m.viscous_traction
+            else None
+        )
+
+    # -- life cycle -------------------------------------------------------------------
+    def __enter__(self) -> FluidRun:
+        self.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.finish()
+
+    @property
+    def running(self) -> bool:
+        return self.proc is not None and self.proc.poll() is None
+
+    def _prepare(self) -> None:
+        path = self.case.path
+        if self.clean:
+            for d in path.iterdir():
+                if d.is_dir() and _is_time(d.name) and float(d.name) > 0:
+                    shutil.rmtree(d)
+            shutil.rmtree(path / "postProcessing", ignore_errors=True)
+        if self.end_time is not None:
+            with FoamFile(path / "system/controlDict") as f:
+                f["endTime"] = float(self.end_time)
+        if self.n_outer is not None:
+            with FoamFile(path / "system/fvSolution") as f:
+                f["PIMPLE"]["nOuterCorrectors"] = int(self.n_outer)
+        if self.comms_mode == "memory":
+            import tempfile
+
+            comms_dir = Path(tempfile.mkdtemp(prefix="peh-acc-comms-", dir=_SHM))
+        else:
+            comms_dir = self.case.comms
+        self.exchange = FileExchange(comms_dir)
+        with FoamFile(path / "system/lumpedPointMovement") as f:
+            f["communication"]["commsDir"] = f'"{comms_dir}"'
+            # OpenFOAM counts its waiting in sleep() calls of waitInterval "seconds";
+            # with the shim each is a millisecond.
+            scale = 1000 if self.shim else 1
+            f["communication"]["waitInterval"] = 1
+            f["communication"]["timeOut"] = int(math.ceil(self.timeout * scale))
+        self.exchange.reset()
+
+    def start(self) -> None:
+        """Start pimpleFoam (serially) on the case, its output going to the log."""
+        if self.proc is not None:
+            raise RuntimeError("this FluidRun was already started")
+        self._prepare()
+        extra = {"PWD": str(self.case.path)}
+        if self.shim:
+            extra["LD_PRELOAD"] = str(self.shim)
+        exe = shutil.which("pimpleFoam")
+        if exe is None:
+            raise FluidFailed("pimpleFoam: not found on PATH")
+        self._log_fh = open(self.log_path, "wb")
+        self._t_start = time.perf_counter()
+        self.proc = subprocess.Popen(
+            [*self.wrapper, exe, "-case", str(self.case.path)],
+            cwd=self.case.path,
+            stdout=self._log_fh,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            env=foam_env(extra),
+            start_new_session=True,  # Ctrl-C reaches us, we stop it cleanly
+            preexec_fn=_die_with_parent,
+        )
+        self._finalizer = weakref.finalize(self, _stop, self.proc)
+
+    def finish(self) -> int | None:
+        """Stop the exchange and the process (``status=done``, then terminate if needed).
+
+        Safe to call more than once and after a failure. Returns pimpleFoam's exit code.
+        """
+        if self.proc is None:
+            return None
+        try:
+            self.exchange.done()
+        except OSError:
+            pass
+        if self.proc.poll() is None:
+            # pimpleFoam 1912 notes status=done but goes on to its end time: stop it.
+            _stop(self.proc)
+        if self._finalizer is not None:
+            self._finalizer.detach()
+        if self._log_fh is not None:
+            self._log_fh.close()
+            self._log_fh = None
+        self._release_comms()
+        return self.proc.returncode
+
+    def _release_comms(self) -> None:
+        """Copy a memory comms directory's files into ``<case>/comms`` and remove it."""
+        comms = self.exchange.comms
+        if self.comms_mode != "memory" or not comms.is_dir():
+            return
+        self.case.comms.mkdir(exist_ok=True)
+        for item in comms.iterdir():
+            if item.is_file() and not item.name.startswith("."):
+                shutil.copy2(item, self.case.comms / item.name)
+        shutil.rmtree(comms, ignore_errors=True)
+        with FoamFile(self.case.path / "system/lumpedPointMovement") as f:
+            f["communication"]["commsDir"] = '"<case>/comms"'
+
+    # -- health -----------------------------------------------------------------------
+    def _fail(self, cls: type[FluidFailed], message: str) -> None:
+        self.finish()
+        fatal = _fatal_message(self.log_path)
+        if fatal:
+            message += ": " + fatal
+        raise cls(message, self.log_path, log_tail(self.log_path))
+
+    def _scan_log(self) -> None:
+        """Read what pimpleFoam logged since the last call and look for trouble."""
+        try:
+            with open(self.log_path, "rb") as fh:
+                fh.seek(self._log_pos)
+                chunk = fh.read()
+        except OSError:
+            return
+        cut = chunk.rfind(b"\n") + 1
+        chunk = chunk[:cut]
+        self._log_pos += cut
+        if b"FOAM FATAL" in chunk:
+            self._fail(FluidFailed, f"pimpleFoam reported a fatal error on {self.case.path}")
+        for m in _COURANT.finditer(chunk):
+            co = _float(m.group(1))
+            self.max_courant_seen = max(self.max_courant_seen, co)
+            if not co <= self.max_courant:
+                self._fail(FluidDiverged, f"Courant number {co:g} exceeds {self.max_courant:g}")
+        for m in _CONTINUITY.finditer(chunk):
+            err = _float(m.group(1))
+            self.max_continuity_seen = max(self.max_continuity_seen, err)
+            if not err <= self.max_continuity:
+                self._fail(
+                    FluidDiverged, f"continuity error {err:g} exceeds {self.max_continuity:g}"
+                )
+
+    def _alive(self) -> None:
+        assert self.proc is not None
+        if self.proc.poll() is not None:
+            self._scan_log()
+            code = self.proc.returncode
+            if code != 0:
+                why = f"exited with code {code}"
+                if code < 0:
+                    try:
+                        why = f"was killed by {signal.Signals(-code).name}"
+                    except ValueError:
+                        pass
+                    if code == -signal.SIGFPE:
+                        why += " (floating-point exception in the solution: it diverged)"
+                cls = FluidDiverged if code == -signal.SIGFPE else FluidFailed
+                self._fail(cls, f"pimpleFoam {why}")
+            raise _Ended
+
+    # -- the exchange -----------------------------------------------------------------
+    def wait_forces(self) -> Exchange | None:
+        """Wait for OpenFOAM's hand-over and return it; ``None`` once pimpleFoam has ended.
+
+        Raises
+        ------
+        FluidFailed
+            pimpleFoam exited with an error, printed FOAM FATAL or stopped answering.
+        FluidDiverged
+            NaN forces, Courant number above ``max_courant``, continuity error above
+            ``max_continuity``.
+        """
+        if self.proc is None:
+            raise RuntimeError("start() the run first")
+        try:
+            recent = self.timings.per_exchange_fluid[-5:]
+            expected = min(recent) - (time.perf_counter() - self._t_sent) if recent else 0.0
+            out = self.exchange.wait_forces(
+                alive=self._alive, timeout=self.timeout, expected=max(0.0, expected)
+            )
+        except _Ended:
+            self.finish()
+            return None
+        except ExchangeTimeout as exc:
+            self._fail(FluidFailed, str(exc))
+        t1 = time.perf_counter()
+        tm = self.timings
+        if tm.exchanges == 0:
+            tm.startup = t1 - self._t_start
+        elif self._t_sent is not None:
+            tm.fluid += t1 - self._t_sent
+            tm.per_exchange_fluid.append(t1 - self._t_sent)
+        self._scan_log()
+        new_step = out.time_index != self._time_index
+        if new_step:
+            self._time_index = out.time_index
+            self._corrector = 0
+            tm.steps += 1
+        else:
+            self._corrector += 1
+        if not (np.isfinite(out.forces).all() and np.isfinite(out.moments).all()):
+            self._fail(FluidDiverged, f"non-finite forces at t={out.time:g} s")
+        traction = None
+        if self.traction is not None:
+            if new_step:
+                self.traction.update()
+            traction = self.traction.lumped(self._points) / self.depth
+        ex = Exchange(
+            time=out.time,
+            time_index=out.time_index,
+            corrector=self._corrector,
+            new_step=new_step,
+            forces=out.forces[:, :2] / self.depth,
+            moments=out.moments[:, 2] / self.depth,
+            traction=traction,
+        )
+        t2 = time.perf_counter()
+        tm.exchange_io += t2 - t1
+        tm.exchanges += 1
+        self._t_read = t2
+        return ex
+
+    def send_motion(self, points: np.ndarray, angles: np.ndarray) -> None:
+        """Hand the lumped-point motion to OpenFOAM.
+
+        Parameters
+        ----------
+        points : (n, 2) positions of the lumped points in the beam plane (x, z), m
+        angles : (n,) cross-section rotations, counterclockwise, rad
+        """
+        t0 = time.perf_counter()
+        self.timings.external += t0 - self._t_read
+        points = np.asarray(points, dtype=float)
+        angles = np.asarray(angles, dtype=float)
+        if points.shape != (self.n_points, 2) or angles.shape != (self.n_points,):
+            raise ValueError(
+                f"send_motion: expected points ({self.n_points}, 2) and angles "
+                f"({self.n_points},), got {points.shape} and {angles.shape}"
+            )
+        self.exchange.send(format_positions(points, angles, self.centre))
+        self._points = points
+        t1 = time.perf_counter()
+        self.timings.exchange_io += t1 - t0
+        self._t_sent = t1
+
+    def rest(self) -> tuple[np.ndarray, np.ndarray]:
+        """Undeformed lumped-point positions (n, 2), m, and zero angles (n,)."""
+        return self.case.rest_points(), np.zeros(self.n_points)
+
+
+def _fatal_message(log: Path, lines: int = 4) -> str:
+    """The first lines of the last FOAM FATAL ERROR block of a log ("" when none)."""
+    try:
+        text = log.read_text(errors="replace")
+    except OSError:
+        return ""
+    at = text.rfind("FOAM FATAL")
+    if at < 0:
+        return ""
+    body = [ln.strip() for ln in text[at:].splitlines()[1:] if ln.strip()]
+    return " ".join(body[:lines])
+
+
+class _Ended(Exception):
+    """pimpleFoam exited normally (internal)."""
+
+
+def _float(b: bytes) -> float:
+    try:
+        return float(b)
+    except ValueError:
+        return math.nan
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True

@@ -1,0 +1,160 @@
+"""Exchange file formats and the lock protocol, without OpenFOAM."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+import pytest
+from foamlib import FoamFile
+from numpy.testing import assert_allclose
+
+from openfoam_cases.exchange import FileExchange, atomic_write
+from openfoam_cases.lumped_point import (
+    LumpedAxis,
+    MotionFormatError,
+    format_positions,
+    lumped_locations,
+    movement_dict,
+    read_forces,
+)
+from openfoam_cases.prescribed import TravellingWave, centre_line
+
+# forces.out as pimpleFoam 1912 writes it (two lumped points)
+FORCES_OUT = """////////
+// Time index=7 value=0.0035
+
+points
+2
+(
+(0.12 0 0)
+(0.7 0 0)
+);
+
+forces
+2
+(
+(1.5 -2.25e-3 0)
+(0 4 0)
+);
+
+moments
+2
+(
+(0 0 0.5)
+(0 0 -1e-09)
+);
+"""
+
+
+def test_read_forces_values():
+    out = read_forces(FORCES_OUT)
+    assert out.time_index == 7 and out.time == 0.0035
+    assert_allclose(out.forces, [[1.5, -2.25e-3, 0], [0, 4, 0]])
+    assert_allclose(out.moments[:, 2], [0.5, -1e-9])
+    assert_allclose(out.points[:, 0], [0.12, 0.7])
+
+
+def test_read_forces_refuses_every_truncation():
+    """A half-written forces.out (seen at start-up) must never parse."""
+    cut = FORCES_OUT.rindex(");")
+    for k in range(0, cut + 1, 3):
+        with pytest.raises(MotionFormatError):
+            read_forces(FORCES_OUT[:k])
+
+
+def test_positions_relative_to_centre_and_parsed_by_foamlib(tmp_path):
+    axis = LumpedAxis((0.12, 0.3), 0.0, 0.005)
+    pts = np.array([[0.12, 0.3], [0.41, 0.35], [0.69, 0.42]])
+    ang = np.array([0.0, 0.1, -0.2])
+    text = format_positions(pts, ang, axis.centre)
+    path = tmp_path / "positions.in"
+    path.write_text(text)
+    f = FoamFile(path)
+    assert_allclose(np.asarray(f["points"]), np.column_stack([pts - [0.0, 0.3], np.zeros(3)]))
+    assert_allclose(np.asarray(f["angles"])[:, 0], ang)
+
+
+def test_positions_errors_name_the_problem():
+    with pytest.raises(MotionFormatError, match=r"\(n, 2\)"):
+        format_positions(np.zeros((3, 3)), np.zeros(3), (0, 0, 0))
+    with pytest.raises(MotionFormatError, match=r"lumped points \[1\]"):
+        format_positions(np.array([[0, 0], [np.nan, 0]]), np.zeros(2), (0, 0, 0))
+
+
+def test_inclined_axis_centre_and_locations():
+    d = 0.3
+    axis = LumpedAxis((0.2, 0.1), d, 0.005)
+    s = np.array([0.0, 0.5])
+    entries = movement_dict(axis, s, rho_ref=20.0)
+    c = np.asarray(entries["centre"])
+    a = np.asarray(entries["axis"])
+    # lumped point i = centre + locations[i] * axis reproduces the undeformed points
+    pts = c[None, :2] + np.asarray(entries["locations"])[:, None] * a[None, :2]
+    assert_allclose(pts, axis.points(s), atol=1e-15)
+    assert entries["forces"]["rhoRef"] == 20.0
+
+
+def test_lumped_locations_thin_beam_nodes():
+    s = lumped_locations(0.58, 116, 40, None)  # no divisor of 116 fits 20 intervals
+    assert s.size == 21 and s[0] == 0 and s[-1] == pytest.approx(0.58)
+    assert lumped_locations(0.58, 40, 40, None).size == 21  # every second node
+    assert lumped_locations(0.58, 116, 1000, None).size == 117
+    assert lumped_locations(1.0, 10, 4, 5).size == 5
+
+
+def test_centre_line_inextensible_and_tip_target():
+    w = TravellingWave.with_tip(0.58, 0.15, 0.6, frequency=5.0)
+    s = np.linspace(0, 0.58, 59)
+    pts, ang = centre_line(lambda q: w.psi(q, 0.05), s, (0.12, 0.3), 0.0)  # peak, f t = 1/4
+    assert_allclose(pts[-1, 1] - 0.3, 0.15, rtol=1e-4)
+    assert_allclose(ang[-1], 0.6)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert_allclose(seg.sum(), 0.58, rtol=1e-3)
+
+
+def _fake_openfoam(comms, steps, seen, gap=0.0):
+    """Plays OpenFOAM's side: write forces.out (slowly, to expose half-written reads),
+    wait ``gap`` s, remove the lock, wait for it, read positions.in."""
+    lock = comms / "OpenFOAM.lock"
+    for k in range(steps):
+        text = FORCES_OUT.replace("index=7", f"index={k + 1}")
+        with open(comms / "forces.out", "w") as fh:
+            for i in range(0, len(text), 40):
+                fh.write(text[i : i + 40])
+                fh.flush()
+                time.sleep(1e-4)
+        time.sleep(gap)
+        lock.unlink(missing_ok=True)
+        while not lock.exists():
+            time.sleep(1e-4)
+        seen.append((comms / "positions.in").read_text())
+
+
+@pytest.mark.parametrize("gap", [0.0, 0.02])
+def test_exchange_hand_over_with_fake_openfoam(tmp_path, gap):
+    """With a gap between OpenFOAM's forces.out and its lock removal, a reply to the first
+    forces once got its lock removed and the same forces read twice (start-up race)."""
+    ex = FileExchange(tmp_path)
+    ex.reset()
+    seen: list[str] = []
+    t = threading.Thread(target=_fake_openfoam, args=(tmp_path, 5, seen, gap), daemon=True)
+    t.start()
+    indices = []
+    for k in range(5):
+        out = ex.wait_forces(timeout=10)
+        indices.append(out.time_index)
+        ex.send(format_positions(np.full((2, 2), float(k)), np.zeros(2), (0, 0, 0)))
+    t.join(timeout=10)
+    assert indices == [1, 2, 3, 4, 5]
+    assert [float(s.split("((")[1].split()[0]) for s in seen] == [0, 1, 2, 3, 4]
+    ex.done()
+    assert (tmp_path / "OpenFOAM.lock").read_text().strip() == "status=done"
+
+
+def test_atomic_write_replaces(tmp_path):
+    p = tmp_path / "x"
+    atomic_write(p, "a")
+    atomic_write(p, "b")
+    assert p.read_text() == "b" and sorted(x.name for x in tmp_path.iterdir()) == ["x"]
