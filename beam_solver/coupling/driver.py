@@ -119,7 +119,10 @@ class CouplingDriver:
             ex = self.fluid.wait_forces()
             if ex is None:
                 break
-            load = self.interface.loads(ex.forces, ex.moments)
+            forces = ex.forces
+            if getattr(ex, "traction", None) is not None:  # viscous part, one step late
+                forces = forces + ex.traction
+            load = self.interface.loads(forces, ex.moments)
             if ex.new_step:
                 if self._step is not None:
                     self._close_step(load)
