@@ -65,6 +65,18 @@ class Recorder:
         self.phi[self.n] = phi
         self.n += 1
 
+    def state(self) -> dict[str, np.ndarray]:
+        """The recorded history so far (for checkpoints)."""
+        n = self.n
+        return {"t": self.t[:n].copy(), "d": self.d[:n].copy(), "phi": self.phi[:n].copy()}
+
+    def restore(self, state) -> None:
+        n = int(state["t"].size)
+        self.t = np.concatenate([state["t"], np.empty(max(n, 16))])
+        self.d = np.concatenate([state["d"], np.empty((max(n, 16), self.model.n_dofs))])
+        self.phi = np.concatenate([state["phi"], np.empty(max(n, 16))])
+        self.n = n
+
     def result(self, scene: Scene, with_voltage: bool, summary: dict) -> BeamResult:
 
         m = self.model

@@ -231,6 +231,11 @@ class CouplingDriver:
         if self.on_commit is not None:
             self.on_commit(state)
 
+    def restore(self, records: list[dict], unconverged_steps: int) -> None:
+        """Continue a run: the step records and counts written before its checkpoint."""
+        self.records = [StepRecord(**r) for r in records]
+        self.unconverged_steps = unconverged_steps
+
     def summary(self) -> dict:
         rec = self.records
         iters = np.array([r.iterations for r in rec]) if rec else np.zeros(0)

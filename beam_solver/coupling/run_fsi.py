@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
+import shutil
 import time
 from pathlib import Path
 
@@ -31,6 +33,7 @@ from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver
 from .interface import InterfaceMap
+from .restart import CHECKPOINTS, CheckpointWriter, latest_restart
 
 __all__ = ["accelerator_for", "run_fsi"]
 
@@ -47,55 +50,126 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
     return ConstantRelaxation(c.omega, **tol)
 
 
+def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
+    """The run's fluid case and restart point: resume a stopped run of the same scene.
+
+    Returns (case, checkpoint or None).
+    """
+    from foamlib import FoamFile
+
+    from openfoam_cases import FluidCase, build_case
+
+    scene_file = out_dir / "scene.json"
+    case_dir = out_dir / "fluid"
+    now = scene.model_dump(mode="json")
+    if case_dir.exists() and not overwrite:
+        before = json.loads(scene_file.read_text()) if scene_file.exists() else None
+        if before != now:
+            raise ValueError(
+                f"{out_dir}: holds a run of another scene (or an incomplete one); "
+                "use --overwrite to start again"
+            )
+        checkpoint = latest_restart(out_dir, scene.fluid.dt)
+        if checkpoint is not None:
+            with FoamFile(case_dir / "system/controlDict") as f:
+                f["startFrom"] = "latestTime"
+            if say:
+                say(f"resuming from t = {checkpoint.time:g} s")
+            return FluidCase(case_dir), checkpoint
+        overwrite = True  # nothing to resume: start again
+    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+    case = build_case(scene, case_dir, end_time=scene.time.end, overwrite=overwrite, progress=say)
+    write_json(scene_file, now)
+    return case, None
+
+
+def _write_table(path: Path, table: list[dict]) -> None:
+    buf = io.StringIO()
+    if table:
+        writer = csv.DictWriter(buf, fieldnames=list(table[0]))
+        writer.writeheader()
+        writer.writerows(table)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(buf.getvalue())
+    tmp.replace(path)
+
+
 def run_fsi(
-    scene: Scene, out_dir: str | Path, progress: bool = True, overwrite: bool = False
+    scene: Scene,
+    out_dir: str | Path,
+    progress: bool = True,
+    overwrite: bool = False,
+    stop_after: int | None = None,
 ) -> dict:
-    """Run the coupled scene into ``out_dir``; returns the summary."""
-    from openfoam_cases import FluidRun, build_case
+    """Run the coupled scene into ``out_dir``; returns the summary.
+
+    A run stopped at any point (killed, Ctrl-C, a failure) is resumed by the same
+    call from its last checkpoint. ``stop_after`` ends the run after that many
+    committed steps as if it had been killed (for tests of the restart).
+    """
+    from openfoam_cases import FluidRun
 
     if scene.fluid is None or scene.time is None:
         raise ValueError("fluid: a coupled run needs a fluid and a time section")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     say = (lambda line: tqdm.write(line)) if progress else None
-    case = build_case(
-        scene, out_dir / "fluid", end_time=scene.time.end, overwrite=overwrite, progress=say
-    )
+    case, checkpoint = _prepare_case(scene, out_dir, overwrite, say)
 
     model = BeamModel(scene)
     beam = DynamicBeam(
         model, scene.time.rho_inf, scene.newton.tolerance, scene.newton.max_iterations
     )
     loads = SceneLoads(model, scene)
-    d0 = np.zeros(model.n_dofs)
-    if scene.initial is not None:
-        d0 = initial_displacement(model, scene.initial)
-    state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
     iface = InterfaceMap(model, np.asarray(case.s))
     recorder = Recorder(model, scene.output.stations)
-    recorder.add(state.t, state.d, state.phi)
+    accelerator = accelerator_for(scene, iface.n)
+    if checkpoint is None:
+        d0 = np.zeros(model.n_dofs)
+        if scene.initial is not None:
+            d0 = initial_displacement(model, scene.initial)
+        state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
+        recorder.add(state.t, state.d, state.phi)
+    else:
+        beam.restore(checkpoint.beam)
+        accelerator.restore(checkpoint.accelerator)
+        recorder.restore(checkpoint.recorder)
     n_steps = int(math.ceil(scene.time.end / scene.fluid.dt - 1e-9))
-    bar = tqdm(total=n_steps, desc="fsi", unit="step", mininterval=1.0, disable=not progress)
+    done = beam.checkpoint().step
+    bar = tqdm(
+        total=n_steps, initial=done, desc="fsi", unit="step", mininterval=1.0, disable=not progress
+    )
     every = scene.output.every
+    writer = CheckpointWriter(out_dir, scene.fluid.write_interval, scene.fluid.dt)
 
     def on_commit(st):
         if st.step % every == 0:
             recorder.add(st.t, st.d, st.phi)
+        writer.maybe_write(st, accelerator, recorder, driver)
         bar.update(1)
+        if stop_after is not None and st.step >= done + stop_after:
+            raise KeyboardInterrupt(f"stopped after {stop_after} steps")
 
     tic = time.perf_counter()
-    fluid = FluidRun(case, end_time=scene.time.end, n_outer=scene.fluid.outer_correctors)
+    fluid = FluidRun(
+        case,
+        end_time=scene.time.end,
+        n_outer=scene.fluid.outer_correctors,
+        clean=checkpoint is None,
+    )
+    driver = CouplingDriver(
+        beam,
+        fluid,
+        iface,
+        accelerator,
+        external_load=loads,
+        on_max_iterations=scene.coupling.on_max_iterations,
+        on_commit=on_commit,
+    )
+    if checkpoint is not None:
+        driver.restore(checkpoint.records, checkpoint.unconverged_steps)
     try:
         fluid.start()
-        driver = CouplingDriver(
-            beam,
-            fluid,
-            iface,
-            accelerator_for(scene, iface.n),
-            external_load=loads,
-            on_max_iterations=scene.coupling.on_max_iterations,
-            on_commit=on_commit,
-        )
         driver.run()
     finally:
         fluid.finish()
@@ -104,18 +178,11 @@ def run_fsi(
 
     result = recorder.result(scene, model.electrode is not None, {})
     write_npz(out_dir / "beam.npz", **result.arrays())
-    table = driver.table()
-    buf = io.StringIO()
-    if table:
-        writer = csv.DictWriter(buf, fieldnames=list(table[0]))
-        writer.writeheader()
-        writer.writerows(table)
-    tmp = out_dir / ".coupling.csv.tmp"
-    tmp.write_text(buf.getvalue())
-    tmp.replace(out_dir / "coupling.csv")
+    _write_table(out_dir / "coupling.csv", driver.table())
     summary = {
         "analysis": "fsi",
         "seconds": wall,
+        "resumed_from": checkpoint.time if checkpoint is not None else None,
         "coupling": driver.summary(),
         "fluid_timings": fluid.timings.as_dict(),
         "cells": case.manifest.cells,

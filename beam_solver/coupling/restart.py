@@ -1,0 +1,126 @@
+"""Checkpoints of a coupled run and resuming from the last one.
+
+pimpleFoam writes its fields every ``fluid.write_interval``; at the same times the
+beam side writes ``checkpoints/<time>.npz`` with everything it needs to go on:
+the committed beam state, the accelerator's secant history, the recorded
+history and the per-step coupling records. The beam commits step n when the
+first hand-over of step n+1 arrives, which is after pimpleFoam wrote the time
+directory of t_n, so the two halves of a restart point always exist together.
+
+Resuming picks the latest time that has both a fluid time directory and a beam
+checkpoint, removes what either side wrote after it, and starts pimpleFoam from
+that time. The run then continues exactly as the uninterrupted one would: the
+first hand-over after the restart carries the forces of the fluid state at that
+time, which are the forces the uninterrupted run committed step n with.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..dynamics import BeamState
+from ..output import write_npz
+
+__all__ = ["Checkpoint", "CheckpointWriter", "latest_restart", "is_write_time"]
+
+CHECKPOINTS = "checkpoints"
+
+
+def is_write_time(t: float, interval: float, dt: float) -> bool:
+    """True when ``t`` is a multiple (>= 1) of ``interval``, to within dt / 100."""
+    k = round(t / interval)
+    return k >= 1 and abs(t - k * interval) <= 1e-2 * dt
+
+
+def _time_name(t: float) -> str:
+    return f"{t:.10g}"
+
+
+@dataclass
+class Checkpoint:
+    time: float
+    beam: BeamState
+    accelerator: dict[str, np.ndarray]
+    recorder: dict[str, np.ndarray]
+    records: list[dict]
+    unconverged_steps: int
+
+
+class CheckpointWriter:
+    """Writes a checkpoint on each fluid write time."""
+
+    def __init__(self, run_dir: Path, interval: float, dt: float):
+        self.dir = Path(run_dir) / CHECKPOINTS
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.interval = interval
+        self.dt = dt
+
+    def maybe_write(self, state: BeamState, accelerator, recorder, driver) -> Path | None:
+        if not is_write_time(state.t, self.interval, self.dt):
+            return None
+        arrays = {f"beam_{k}": v for k, v in state.arrays().items()}
+        arrays.update({f"acc_{k}": np.asarray(v) for k, v in accelerator.state().items()})
+        arrays.update({f"rec_{k}": v for k, v in recorder.state().items()})
+        arrays["records"] = np.array(json.dumps(driver.table()))
+        arrays["unconverged_steps"] = np.array(driver.unconverged_steps)
+        path = self.dir / f"{_time_name(state.t)}.npz"
+        write_npz(path, **arrays)
+        return path
+
+
+def _read(path: Path) -> Checkpoint:
+    with np.load(path, allow_pickle=False) as data:
+        beam = BeamState.from_arrays({k[5:]: data[k] for k in data.files if k.startswith("beam_")})
+        acc = {k[4:]: data[k] for k in data.files if k.startswith("acc_")}
+        rec = {k[4:]: data[k] for k in data.files if k.startswith("rec_")}
+        records = json.loads(str(data["records"]))
+        unconverged = int(data["unconverged_steps"])
+    return Checkpoint(beam.t, beam, acc, rec, records, unconverged)
+
+
+def _fluid_times(case: Path) -> dict[float, Path]:
+    out = {}
+    for d in case.iterdir():
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir() and t > 0:
+            out[t] = d
+    return out
+
+
+def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
+    """The latest common restart point of ``run_dir``, after removing what follows it.
+
+    Returns None (and removes every checkpoint and fluid time after 0) when there is
+    no common point: the run then starts from the beginning.
+    """
+    run_dir = Path(run_dir)
+    case = run_dir / "fluid"
+    ck_dir = run_dir / CHECKPOINTS
+    checkpoints = {}
+    if ck_dir.is_dir():
+        for p in ck_dir.glob("*.npz"):
+            try:
+                checkpoints[float(p.stem)] = p
+            except ValueError:
+                continue
+    fluid = _fluid_times(case) if case.is_dir() else {}
+    tol = 1e-2 * dt
+    common = [t for t in checkpoints if any(abs(t - tf) <= tol for tf in fluid)]
+    chosen = max(common) if common else None
+    for t, p in checkpoints.items():
+        if chosen is None or t > chosen + tol:
+            p.unlink()
+    for t, d in fluid.items():
+        if chosen is None or t > chosen + tol:
+            shutil.rmtree(d)
+    if chosen is None:
+        return None
+    return _read(checkpoints[chosen])

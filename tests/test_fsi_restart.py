@@ -1,0 +1,64 @@
+"""A coupled run killed part-way resumes from its last checkpoint and ends as an uninterrupted one."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from beam_solver.coupling.run_fsi import run_fsi
+from peh_scene import parse_scene
+
+pytestmark = [
+    pytest.mark.openfoam,
+    pytest.mark.skipif(shutil.which("pimpleFoam") is None, reason="pimpleFoam not on PATH"),
+]
+
+SCENE = {
+    "beam": {"elements": 20},
+    "circuit": {"resistance": 5.0e4},
+    "loads": {"pulse": {"force": 20.0, "start": 0.0, "duration": 0.01}},
+    "fluid": {
+        "density": 20.0,
+        "viscosity": 0.2,
+        "inlet_velocity": 15.0,
+        "cells_along_beam": 20,
+        "dt": 1.0e-3,
+        "write_interval": 5.0e-3,
+        "outer_correctors": 20,
+        "outer_tolerance": 1.0e-7,
+    },
+    "coupling": {"tolerance": 1.0e-5},
+    "time": {"end": 0.02, "rho_inf": 0.8},
+    "output": {"stations": 21},
+}
+
+
+def test_resumed_run_matches_the_uninterrupted_one(tmp_path):
+    scene = parse_scene(SCENE)
+    whole = tmp_path / "whole"
+    run_fsi(scene, whole, progress=False)
+    parts = tmp_path / "parts"
+    with pytest.raises(KeyboardInterrupt):
+        run_fsi(scene, parts, progress=False, stop_after=12)
+    assert not (parts / "beam.npz").exists()
+    summary = run_fsi(scene, parts, progress=False)
+    assert summary["resumed_from"] == pytest.approx(0.01)
+    a, b = np.load(whole / "beam.npz"), np.load(parts / "beam.npz")
+    np.testing.assert_allclose(b["t"], a["t"])
+    scale = np.abs(a["psi"]).max()
+    assert scale > 1e-4  # the pulse moved the beam
+    # measured 2e-6 of the scale with coupling.tolerance 1e-5
+    np.testing.assert_allclose(b["psi"], a["psi"], atol=1e-4 * scale)
+    np.testing.assert_allclose(b["voltage"], a["voltage"], atol=1e-4 * np.abs(a["voltage"]).max())
+    rows = (parts / "coupling.csv").read_text().splitlines()
+    assert len(rows) == 1 + 20  # header and one row per step, none twice
+
+
+def test_a_run_of_another_scene_is_not_resumed(tmp_path):
+    scene = parse_scene({**SCENE, "time": {"end": 0.002, "rho_inf": 0.8}})
+    run_fsi(scene, tmp_path / "run", progress=False)
+    other = parse_scene({**SCENE, "time": {"end": 0.003, "rho_inf": 0.8}})
+    with pytest.raises(ValueError, match="another scene"):
+        run_fsi(other, tmp_path / "run", progress=False)
+    assert json.loads((tmp_path / "run/scene.json").read_text())["time"]["end"] == 0.002
