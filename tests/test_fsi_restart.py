@@ -1,4 +1,4 @@
-"""A coupled run killed part-way resumes from its last checkpoint and ends as an uninterrupted one."""
+"""A coupled run killed part-way resumes from its last checkpoint like an uninterrupted one."""
 
 import json
 import shutil
