@@ -33,6 +33,7 @@ from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver
 from .interface import InterfaceMap
+from .lco import lco_summary
 from .restart import CHECKPOINTS, CheckpointWriter, latest_restart
 
 __all__ = ["accelerator_for", "run_fsi"]
@@ -191,6 +192,11 @@ def run_fsi(
     }
     if result.voltage is not None and result.voltage.size:
         summary["voltage_max_abs"] = float(np.max(np.abs(result.voltage)))
-    summary["tip_max_abs_z"] = float(np.max(np.abs(result.z[:, -1] - scene.beam.clamp[1])))
+    rest = model.elements.X[-1]
+    tip = (result.x[:, -1] - rest[0]) * model.normal[0] + (
+        result.z[:, -1] - rest[1]
+    ) * model.normal[1]
+    summary["tip_max_abs_m"] = float(np.max(np.abs(tip)))
+    summary["lco"] = lco_summary(result.t, tip, result.voltage)
     write_json(out_dir / "summary.json", summary)
     return summary
