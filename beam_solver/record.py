@@ -9,6 +9,7 @@ import numpy as np
 from peh_scene import Scene
 
 from .model import BeamModel
+from .section import laminate
 
 __all__ = ["BeamResult", "Recorder"]
 
@@ -32,8 +33,6 @@ class BeamResult:
         out["psi"] = self.psi
         sc = self.scene
         if sc is not None and sc.beam.layers.piezo is not None:
-            from .section import laminate
-
             sec = laminate(sc.beam)
             out["theta"] = np.array(sec.theta)
             out["capacitance_per_length"] = np.array(sec.capacitance_per_length)

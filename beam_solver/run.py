@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from peh_scene import Scene
+from peh_scene import Scene, Static
 
 from .dynamics import DynamicBeam
 from .initial import initial_displacement
@@ -31,7 +31,7 @@ def _progress(total: int, desc: str, enabled: bool):
 def run_static(scene: Scene, progress: bool = True) -> BeamResult:
     model = BeamModel(scene)
     loads = SceneLoads(model, scene)
-    steps = (scene.static.steps if scene.static else 20)
+    steps = (scene.static or Static()).steps  # the default lives in the scene model
     tic = time.perf_counter()
     with _progress(steps, "static", progress) as bar:
         factors, path, iters = solve_static(
