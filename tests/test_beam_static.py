@@ -74,3 +74,25 @@ def test_linear_theory_is_linear(scene):
     # round-off amplified by cond(K) ~ EA L^2 / EI ~ 1e8 limits the agreement to ~1e-8
     np.testing.assert_allclose(path[1], 2 * path[0], rtol=1e-7, atol=1e-10 * np.abs(path).max())
     assert max(iters) == 1
+
+
+def test_cli_static_run_writes_the_load_path(tmp_path):
+    import subprocess
+    import sys
+
+    scene = tmp_path / "s.yaml"
+    scene.write_text(
+        "beam: {elements: 40}\nloads: {tip_moment: 7.5452389076734185}\nstatic: {steps: 5}\n"
+        "output: {stations: 81}\n"
+    )
+    out = tmp_path / "out"
+    subprocess.run(
+        [sys.executable, "-m", "beam_solver", "run", str(scene), "--out", str(out), "--quiet"],
+        check=True,
+    )
+    res = np.load(out / "beam.npz")
+    assert res["psi"].shape == (5, 81) and res["x"].shape == (5, 81)
+    np.testing.assert_allclose(res["t"], [0.2, 0.4, 0.6, 0.8, 1.0])
+    # M = 2 pi EI / L rolls the beam up: psi grows linearly along it, 2 pi at the tip
+    np.testing.assert_allclose(res["psi"][-1], 2 * np.pi * res["s"] / 0.58, rtol=1e-4, atol=1e-9)
+    assert (out / "vtk/beam.pvd").exists()
