@@ -1,4 +1,4 @@
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: Workflow configuration of peh-acc (the physics lives in the scene files).
 type: object
 additionalProperties: false
