@@ -1,0 +1,20 @@
+# The paper's flow-driven bimorph (sec. 4.1) at v = 15 m/s, rho = 20 kg/m^3,
+# mu = 0.2 Pa s, full electrode, R = 50 kOhm, in our channel (coarse mesh).
+# Measured: flutters by itself after the tip pulse and reaches a limit cycle from
+# t = 0.27 s (24.0 Hz, tip amplitude 0.114 m, peak voltage 32.6 V), about 15 min.
+#   python -m beam_solver fsi config/scenes/paper_flag.yaml --out results/paper_flag
+beam: {elements: 116}
+circuit: {electrode: [0.12, 0.7], resistance: 5.0e4, coupling: two_way}
+loads: {pulse: {force: 2.0, start: 0.005, duration: 0.01}}
+fluid:
+  density: 20.0
+  viscosity: 0.2
+  inlet_velocity: 15.0
+  mesh: coarse
+  dt: 2.0e-4
+  outer_correctors: 20
+  outer_tolerance: 1.0e-6
+  write_interval: 0.01
+coupling: {method: iqn_ils, tolerance: 1.0e-4, reuse: 8, on_max_iterations: warn}
+time: {end: 0.6, rho_inf: 0.8}
+output: {stations: 581, every: 2}
