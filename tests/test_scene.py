@@ -20,8 +20,10 @@ def test_defaults_are_the_papers_flag():
     [
         ({"beam": {"lenght": 0.5}}, "beam.lenght: unknown key (did you mean 'length'?)"),
         ({"beam": {"elements": "many"}}, "beam.elements"),
-        ({"beam": {"layers": {"substrate": {"E": 1, "nu": 0.3, "rho": 1, "thickness": -1}}}},
-         "beam.layers.substrate.thickness"),
+        (
+            {"beam": {"layers": {"substrate": {"E": 1, "nu": 0.3, "rho": 1, "thickness": -1}}}},
+            "beam.layers.substrate.thickness",
+        ),
         ({"circuit": {"electrode": [0.5, 0.3]}}, "circuit: electrode ends must satisfy x1 < x2"),
         ({"circuit": {"electrode": [0.1, 0.5]}}, "circuit.electrode: [0.1, 0.5] lies outside"),
         ({"time": {"dt": float("nan"), "end": 1.0}}, "time.dt: Input should be a finite number"),
@@ -57,3 +59,11 @@ def test_cli_refuses_a_bad_scene_and_writes_nothing(tmp_path):
     assert any("beam.elements" in line for line in lines)
     assert any("circuit" in line and "x1 < x2" in line for line in lines)
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted((__import__("pathlib").Path(__file__).parents[1] / "config/scenes").glob("*.yaml")),
+)
+def test_shipped_scenes_are_valid(path):
+    load_scene(path)
