@@ -289,6 +289,17 @@ def _refinement(fluid: Fluid) -> float:
     return MESH_LEVELS[fluid.mesh]
 
 
+def install_case(tmp: Path, out: Path, report) -> FluidCase:
+    """Move a case completed in ``tmp`` to ``out`` (replacing it) and open it."""
+    if out.exists():
+        shutil.rmtree(out)
+    tmp.rename(out)
+    case = FluidCase(out)
+    report.log = out / "log.checkMesh"
+    case.mesh_report = report
+    return case
+
+
 def build_case(
     scene: Scene,
     out: str | Path,
@@ -389,13 +400,7 @@ def build_case(
             cells=report.cells if report.cells > 0 else geometry.mesh.n_cells,
             viscous_traction=fluid.viscous_traction,
         ).write(tmp / MANIFEST_NAME)
-        if out.exists():
-            shutil.rmtree(out)
-        tmp.rename(out)
+        return install_case(tmp, out, report)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    case = FluidCase(out)
-    report.log = out / "log.checkMesh"
-    case.mesh_report = report
-    return case

@@ -155,7 +155,7 @@ def build_existing(
     BuildError
         Listing every reason the case cannot be coupled.
     """
-    from .builder import BuildError, write_coupling
+    from .builder import BuildError, install_case, write_coupling
 
     say = progress or (lambda _line: None)
     fluid = scene.fluid
@@ -225,18 +225,12 @@ def build_existing(
             cells=report.cells,
             viscous_traction=fluid.viscous_traction,
         ).write(tmp / MANIFEST_NAME)
-        if out.exists():
-            if not overwrite:
-                raise BuildError(f"{out}: exists (use --overwrite to replace it)")
-            shutil.rmtree(out)
-        tmp.rename(out)
+        if out.exists() and not overwrite:
+            raise BuildError(f"{out}: exists (use --overwrite to replace it)")
+        return install_case(tmp, out, report)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    case = FluidCase(out)
-    report.log = out / "log.checkMesh"
-    case.mesh_report = report
-    return case
 
 
 def _is_time(name: str) -> bool:
