@@ -58,7 +58,18 @@ def test_resumed_run_matches_the_uninterrupted_one(tmp_path):
 def test_a_run_of_another_scene_is_not_resumed(tmp_path):
     scene = parse_scene({**SCENE, "time": {"end": 0.002, "rho_inf": 0.8}})
     run_fsi(scene, tmp_path / "run", progress=False)
-    other = parse_scene({**SCENE, "time": {"end": 0.003, "rho_inf": 0.8}})
+    other = parse_scene({**SCENE, "time": {"end": 0.002, "rho_inf": 0.7}})
     with pytest.raises(ValueError, match="another scene"):
         run_fsi(other, tmp_path / "run", progress=False)
-    assert json.loads((tmp_path / "run/scene.json").read_text())["time"]["end"] == 0.002
+    assert json.loads((tmp_path / "run/scene.json").read_text())["time"]["rho_inf"] == 0.8
+
+
+def test_a_finished_run_is_extended_by_a_later_end_time(tmp_path):
+    short = parse_scene({**SCENE, "time": {"end": 0.01, "rho_inf": 0.8}})
+    run_fsi(short, tmp_path / "run", progress=False)
+    longer = parse_scene({**SCENE, "time": {"end": 0.015, "rho_inf": 0.8}})
+    summary = run_fsi(longer, tmp_path / "run", progress=False)
+    assert summary["resumed_from"] == pytest.approx(0.01)
+    res = np.load(tmp_path / "run/beam.npz")
+    assert res["t"][-1] == pytest.approx(0.015)
+    assert np.all(np.diff(res["t"]) > 0)

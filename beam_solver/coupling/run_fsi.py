@@ -51,6 +51,11 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
     return ConstantRelaxation(c.omega, **tol)
 
 
+def _without_end(dump: dict) -> dict:
+    """A scene dump without time.end: extending a run is resuming it."""
+    return {**dump, "time": {k: v for k, v in (dump.get("time") or {}).items() if k != "end"}}
+
+
 def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     """The run's fluid case and restart point: resume a stopped run of the same scene.
 
@@ -65,13 +70,19 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     now = scene.model_dump(mode="json")
     if case_dir.exists() and not overwrite:
         before = json.loads(scene_file.read_text()) if scene_file.exists() else None
-        if before != now:
+        if before is None or _without_end(before) != _without_end(now):
             raise ValueError(
                 f"{out_dir}: holds a run of another scene (or an incomplete one); "
-                "use --overwrite to start again"
+                "use --overwrite to start again (only time.end may change to extend a run)"
             )
         checkpoint = latest_restart(out_dir, scene.fluid.dt)
+        if checkpoint is not None and checkpoint.time > scene.time.end:
+            raise ValueError(
+                f"time.end: {scene.time.end} s is before the run's checkpoint at "
+                f"{checkpoint.time:g} s; use --overwrite to start again"
+            )
         if checkpoint is not None:
+            write_json(scene_file, now)
             with FoamFile(case_dir / "system/controlDict") as f:
                 f["startFrom"] = "latestTime"
             if say:
