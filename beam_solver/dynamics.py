@@ -156,9 +156,13 @@ class DynamicBeam:
         cm, cc, ck = sch.coefficients(dt)
         g1 = np.asarray(g1, dtype=float)
         g_alpha = (1.0 - af) * g1 + af * s0.g
-        d1 = sch.predict(dt, s0.d, s0.v) if guess is None else np.array(guess, dtype=float)
+        # Newton starts from the last converged state, not from an extrapolation: the
+        # shear-rotation modes of a thin laminate (rotary inertia 1e-7 kg m) reach MHz,
+        # and what generalized-alpha leaves of them carries velocities that would
+        # throw an extrapolated start far from the solution.
+        d1 = np.array(s0.d if guess is None else guess, dtype=float)
         d1[:3] = 0.0
-        lam1 = sch.predict(dt, s0.lam, s0.phi)
+        lam1 = s0.lam
         free = slice(3, None)
         for it in range(1, self.max_iterations + 1):
             tic = _time.perf_counter()

@@ -49,16 +49,6 @@ class GeneralizedAlpha:
         v1 = v0 + dt * ((1.0 - g) * a0 + g * a1)
         return v1, a1
 
-    def predict(self, dt, d0, v0):
-        """Newton's start for d_{n+1}: the last converged displacement.
-
-        Extrapolating with v_n (or a_n) is worse here: the shear-rotation modes of a
-        thin laminate (rotary inertia 1e-7 kg m) reach MHz, and the small part of
-        them that generalized-alpha leaves carries velocities that throw an
-        extrapolated start far from the solution.
-        """
-        return d0 + 0.0 * dt * v0
-
     def coefficients(self, dt) -> tuple[float, float, float]:
         """(c_m, c_c, c_k): d(residual)/d(d_{n+1}) = c_m M + c_c C + c_k K."""
         b, g, am, af = self.beta, self.gamma, self.alpha_m, self.alpha_f
