@@ -307,7 +307,8 @@ def rank_study(
     Raises
     ------
     NotLimitCycleError
-        When the field has no period or a listed range's voltage is not steady.
+        When the field has no period or the criterion's range is not steady (other
+        unsteady ranges stay in the table, unranked, and are named in the notes).
     """
     x = as_stations(x)
     Q = as_field(Q, x.size)
@@ -338,12 +339,14 @@ def rank_study(
     alpha = averaged_curvatures(x, Q, ranges)
     phi = voltages(t, x, Q, ranges, theta, c, R)
     sm = steady_metrics(t, phi, R, period=T, rtol=rtol, min_periods=min_periods)
-    bad = np.flatnonzero(~sm.steady)
-    if bad.size:
-        k = int(bad[0])
-        raise NotLimitCycleError(
-            f"range '{cands[k][0]}' [{ranges[k, 0]:.6g}, {ranges[k, 1]:.6g}] m: {sm.reason(k)}"
-        )
+    # A range whose voltage has not settled is kept in the table without a peak or a
+    # power (ranked last) and named in the notes; only the criterion's own range must
+    # be steady, since it is the study's answer.
+    for k in np.flatnonzero(~sm.steady):
+        where = f"range '{cands[k][0]}' [{ranges[k, 0]:.6g}, {ranges[k, 1]:.6g}] m: {sm.reason(k)}"
+        if cands[k][1] == "acc":
+            raise NotLimitCycleError(where)
+        notes.append(f"left unranked: {where}")
     rv, rp = _ranks(sm.peak), _ranks(sm.mean_power)
     span = x[-1] - x[0]
     rows = [

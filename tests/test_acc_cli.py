@@ -244,3 +244,24 @@ def test_write_files_leaves_nothing_when_a_write_fails(tmp_path):
     assert list(tmp_path.iterdir()) == []
     paths = write_files(tmp_path, {"a.csv": b"1\n"})
     assert [p.name for p in tmp_path.iterdir()] == ["a.csv"] and paths[0].read_bytes() == b"1\n"
+
+
+def test_an_unsettled_range_stays_unranked_and_the_study_goes_on():
+    from acc.params import CircuitConstants
+    from acc.rank import rank_study
+
+    x = np.linspace(0.12, 0.7, 581)
+    t = np.linspace(0.0, 2.0, 4001)
+    w = 2 * np.pi * 10.0
+    steady = np.outer(np.tanh((x - 0.40) / 0.03), np.sin(w * t))
+    # a small motion near x = 0.65 that keeps growing: no limit cycle there
+    growing = 0.01 * np.outer(np.tanh((x - 0.65) / 0.01), np.exp(t / 0.5) * np.sin(w * t))
+    ranking = rank_study(
+        "length", t, x, 0.05 * (steady + growing), CircuitConstants(-5e-3, 2.6e-4, 5e4)
+    )
+    assert abs(0.5 * (ranking.chosen.x1 + ranking.chosen.x2) - 0.40) < 0.02
+    unranked = [r for r in ranking.rows if np.isnan(r.peak_voltage)]
+    # only ranges over the growing motion (flat steady part there) are left unranked
+    assert unranked and all(0.5 * (r.x1 + r.x2) > 0.55 for r in unranked)
+    assert all(r.rank_voltage > len(ranking.rows) - len(unranked) for r in unranked)
+    assert any(n.startswith("left unranked") for n in ranking.notes)
