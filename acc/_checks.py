@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 __all__ = [
+    "as_rows",
     "as_field",
     "as_positive",
     "as_range",
@@ -128,3 +129,16 @@ def is_uniform(t: np.ndarray, rtol: float = 1e-9) -> bool:
     steps = np.diff(t)
     mean = (t[-1] - t[0]) / (t.size - 1)
     return bool(np.max(np.abs(steps - mean)) <= rtol * mean)
+
+
+def as_rows(t, signal, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Times (nt,) and finite signals as rows (n, nt), from (nt,) or (n, nt)."""
+    y = np.asarray(signal, dtype=float)
+    y2 = y[None, :] if y.ndim == 1 else y
+    if y2.ndim != 2:
+        raise ValueError(f"{name}: expected shape (nt,) or (n, nt), got {y.shape}")
+    t = as_times(t, y2.shape[1])
+    if not np.all(np.isfinite(y2)):
+        r, k = np.argwhere(~np.isfinite(y2))[0]
+        raise ValueError(f"{name}: value at row {r}, time sample {k} is {y2[r, k]}")
+    return t, y2

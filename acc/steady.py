@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import as_positive, as_times, is_uniform
+from ._checks import as_positive, as_rows, is_uniform
 
 __all__ = [
     "NotLimitCycleError",
@@ -33,18 +33,6 @@ __all__ = [
 
 class NotLimitCycleError(ValueError):
     """The signal has not (or not yet) settled on a limit cycle; the message says why."""
-
-
-def _as_rows(t, signal, name: str) -> tuple[np.ndarray, np.ndarray]:
-    y = np.asarray(signal, dtype=float)
-    y2 = y[None, :] if y.ndim == 1 else y
-    if y2.ndim != 2:
-        raise ValueError(f"{name}: expected shape (nt,) or (n, nt), got {y.shape}")
-    t = as_times(t, y2.shape[1])
-    if not np.all(np.isfinite(y2)):
-        r, k = np.argwhere(~np.isfinite(y2))[0]
-        raise ValueError(f"{name}: value at row {r}, time sample {k} is {y2[r, k]}")
-    return t, y2
 
 
 def _resample_uniform(t: np.ndarray, y: np.ndarray) -> tuple[float, np.ndarray]:
@@ -87,7 +75,7 @@ def lco_period(t, signal, *, tail: float = 0.5, min_correlation: float = 0.8) ->
     NotLimitCycleError
         When the tail is constant, does not oscillate, or does not repeat itself.
     """
-    t, y = _as_rows(t, signal, "signal")
+    t, y = as_rows(t, signal, "signal")
     if not 0.0 < tail <= 1.0:
         raise ValueError(f"tail: must lie in (0, 1], got {tail!r}")
     keep = t >= t[-1] - tail * (t[-1] - t[0])
@@ -313,7 +301,7 @@ def steady_metrics(
     NotLimitCycleError
         When no period is found or the record is too short for ``min_periods``.
     """
-    t, y = _as_rows(t, phi, "phi")
+    t, y = as_rows(t, phi, "phi")
     if not 0.0 < rtol < 1.0:
         raise ValueError(f"rtol: must lie in (0, 1), got {rtol!r}")
     if int(min_periods) != min_periods or min_periods < 1:

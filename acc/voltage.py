@@ -29,7 +29,7 @@ import math
 import numpy as np
 from scipy.signal import lfilter
 
-from ._checks import as_field, as_range, as_ranges, as_stations, as_times, is_uniform
+from ._checks import as_field, as_range, as_ranges, as_rows, as_stations, as_times, is_uniform
 from .stations import delta_rows, row_chunks
 
 __all__ = ["one_way_voltage", "voltage", "voltages", "check_circuit", "response"]
@@ -157,15 +157,8 @@ def one_way_voltage(t, delta_psi, theta, C_p, R, *, max_bytes: int = DEFAULT_MAX
     phi : array shaped like ``delta_psi``, V
         With ``phi[..., 0] = 0``.
     """
-    d = np.asarray(delta_psi, dtype=float)
-    one = d.ndim == 1
-    d2 = d[None, :] if one else d
-    if d2.ndim != 2:
-        raise ValueError(f"delta_psi: expected shape (nt,) or (nr, nt), got {d.shape}")
-    t = as_times(t, d2.shape[1])
-    if not np.all(np.isfinite(d2)):
-        r, k = np.argwhere(~np.isfinite(d2))[0]
-        raise ValueError(f"delta_psi: value at row {r}, time sample {k} is {d2[r, k]}")
+    one = np.ndim(delta_psi) == 1
+    t, d2 = as_rows(t, delta_psi, "delta_psi")
     theta, C_p, R = check_circuit(theta, C_p, R, d2.shape[0])
     uniform = is_uniform(t)
     # the scan holds about four arrays of a block, the filter about two
