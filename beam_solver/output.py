@@ -16,7 +16,7 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
-__all__ = ["write_npz", "write_json", "write_vtk_series"]
+__all__ = ["write_npz", "write_json", "write_text", "write_vtk_series"]
 
 
 def _atomic_path(target: Path) -> Path:
@@ -36,13 +36,17 @@ def write_npz(target: Path, **arrays) -> None:
         tmp.unlink(missing_ok=True)
 
 
-def write_json(target: Path, data: dict) -> None:
+def write_text(target: Path, text: str) -> None:
     tmp = _atomic_path(target)
     try:
-        tmp.write_text(json.dumps(data, indent=2) + "\n")
+        tmp.write_text(text)
         os.replace(tmp, target)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def write_json(target: Path, data: dict) -> None:
+    write_text(target, json.dumps(data, indent=2) + "\n")
 
 
 def write_vtk_series(

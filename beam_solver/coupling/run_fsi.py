@@ -28,7 +28,7 @@ from ..dynamics import DynamicBeam
 from ..initial import initial_displacement
 from ..loads import SceneLoads
 from ..model import BeamModel
-from ..output import write_json, write_npz
+from ..output import write_json, write_npz, write_text
 from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver
@@ -101,9 +101,7 @@ def _write_table(path: Path, table: list[dict]) -> None:
         writer = csv.DictWriter(buf, fieldnames=list(table[0]))
         writer.writeheader()
         writer.writerows(table)
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(buf.getvalue())
-    tmp.replace(path)
+    write_text(path, buf.getvalue())
 
 
 def run_fsi(
