@@ -247,8 +247,15 @@ def write_controls(
         f["timeFormat"] = "general"
         f["timePrecision"] = 8
         f["runTimeModifiable"] = False
-        f["adjustTimeStep"] = False
+        # adjustableRunTime lands on the write times also with an adaptive step, so the
+        # beam checkpoints stay at fluid write times
+        f["adjustTimeStep"] = fluid.max_courant is not None
+        if fluid.max_courant is not None:
+            f["maxCo"] = float(fluid.max_courant)
+            f["maxDeltaT"] = float(fluid.dt)
         f["functions"] = functions
+    with FoamFile(case / "system/fvSchemes") as f:
+        f["ddtSchemes"]["default"] = fluid.ddt
     with FoamFile(case / "system/fvSolution") as f:
         pimple = f["PIMPLE"]
         pimple["nOuterCorrectors"] = int(fluid.outer_correctors)

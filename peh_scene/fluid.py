@@ -71,7 +71,19 @@ class Fluid(_Section):
     cells_along_beam: PositiveInt | None = Field(
         default=None, description="overrides the mesh level: cells along the beam"
     )
-    dt: PositiveFloat = Field(default=2.0e-4, description="fluid time step, s")
+    dt: PositiveFloat = Field(
+        default=2.0e-4,
+        description="fluid time step, s (with max_courant: the first and the largest step)",
+    )
+    max_courant: PositiveFloat | None = Field(
+        default=None,
+        description="adaptive time step: pimpleFoam's adjustTimeStep with this maxCo "
+        "(none: fixed dt)",
+    )
+    ddt: Literal["backward", "Euler"] = Field(
+        default="backward",
+        description="time scheme of the fluid (backward: second order; Euler damps the wake)",
+    )
     write_interval: PositiveFloat = Field(default=0.01, description="field output interval, s")
     outer_correctors: PositiveInt = Field(
         default=10, description="maximum PIMPLE outer correctors (= coupling iterations) a step"

@@ -276,6 +276,12 @@ class Scene(Section):
                 )
         elif self.fluid is not None:
             problems.append("time: a coupled scene needs a time section (end, rho_inf)")
+        if self.fluid is not None and self.initial is not None:
+            # the fluid mesh starts undeformed: a deformed beam would move it in one step
+            problems.append(
+                "initial: a coupled run starts from the undeformed fluid mesh; start the "
+                "flutter with loads.pulse instead"
+            )
         if problems:
             raise ValueError("; ".join(problems))
         return self

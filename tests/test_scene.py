@@ -28,6 +28,12 @@ def test_defaults_are_the_papers_flag():
         ({"circuit": {"electrode": [0.1, 0.5]}}, "circuit.electrode: [0.1, 0.5] lies outside"),
         ({"time": {"dt": float("nan"), "end": 1.0}}, "time.dt: Input should be a finite number"),
         ({"loads": {"base_acceleration": {"amplitude": 1, "frequency": 2}}}, "time:"),
+        (
+            {"fluid": {}, "time": {"end": 1.0}, "initial": {"mode": 1, "tip_displacement": 0.01}},
+            "initial: a coupled run starts from the undeformed fluid mesh",
+        ),
+        ({"fluid": {"max_courant": 0.0}, "time": {"end": 1.0}}, "fluid.max_courant"),
+        ({"fluid": {"ddt": "CrankNicolson"}, "time": {"end": 1.0}}, "fluid.ddt"),
     ],
 )
 def test_bad_scene_names_the_field(data, field):

@@ -14,7 +14,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import shutil
 import time
 from pathlib import Path
@@ -144,10 +143,17 @@ def run_fsi(
         beam.restore(checkpoint.beam)
         accelerator.restore(checkpoint.accelerator)
         recorder.restore(checkpoint.recorder)
-    n_steps = int(math.ceil(scene.time.end / scene.fluid.dt - 1e-9))
+    # progress in simulated seconds: with an adaptive fluid step the step count is unknown
     done = beam.checkpoint().step
     bar = tqdm(
-        total=n_steps, initial=done, desc="fsi", unit="step", mininterval=1.0, disable=not progress
+        total=scene.time.end,
+        initial=beam.checkpoint().t,
+        desc="fsi",
+        unit="s",
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4f}/{total:g} s "
+        "[{elapsed}<{remaining}]{postfix}",
+        mininterval=1.0,
+        disable=not progress,
     )
     every = scene.output.every
     writer = CheckpointWriter(out_dir, scene.fluid.write_interval, scene.fluid.dt)
@@ -156,7 +162,8 @@ def run_fsi(
         if st.step % every == 0:
             recorder.add(st.t, st.d, st.phi)
         writer.maybe_write(st, accelerator, recorder, driver)
-        bar.update(1)
+        bar.update(st.t - bar.n)
+        bar.set_postfix_str(f"step {st.step}", refresh=False)
         if stop_after is not None and st.step >= done + stop_after:
             raise KeyboardInterrupt(f"stopped after {stop_after} steps")
 
