@@ -21,7 +21,13 @@ from scipy.optimize import brentq
 from .case import FluidCase
 from .run import FluidRun, Timings
 
-__all__ = ["TravellingWave", "centre_line", "run_prescribed", "PrescribedResult"]
+__all__ = [
+    "TravellingWave",
+    "RecordedMotion",
+    "centre_line",
+    "run_prescribed",
+    "PrescribedResult",
+]
 
 
 @dataclass(frozen=True)
@@ -72,6 +78,34 @@ class TravellingWave:
             r = 0.5 * (1.0 - math.cos(math.pi * t / self.ramp))
         phase = 2 * math.pi * (self.frequency * t - s / self.wavelength)
         return r * self.tip_rotation * (s / self.length) ** self.exponent * np.sin(phase)
+
+
+@dataclass(frozen=True)
+class RecordedMotion:
+    """psi(s, t) of a recorded run (a ``beam.npz``): linear in s between the stations and
+    in t between the written times, held at the ends. Replaying a coupled run's motion
+    gives the fluid-only run on the same mesh and steps."""
+
+    s: np.ndarray  #: (ns,) stations, m from the clamp
+    t: np.ndarray  #: (nt,) s
+    psi_table: np.ndarray  #: (nt, ns) rad
+
+    @classmethod
+    def from_npz(cls, path: str | Path) -> RecordedMotion:
+        """From a beam.npz with ``s`` (absolute arc length), ``t`` and ``psi``."""
+        with np.load(path) as data:
+            missing = {"s", "t", "psi"} - set(data.files)
+            if missing:
+                raise ValueError(f"{path}: no {', '.join(sorted(missing))} in the file")
+            s = np.asarray(data["s"], dtype=float)
+            return cls(s - s[0], np.asarray(data["t"], dtype=float), np.asarray(data["psi"]))
+
+    def psi(self, s: np.ndarray, t: float) -> np.ndarray:
+        """Rotation (rad) at arc lengths ``s`` (m from the clamp) and time ``t`` (s)."""
+        k = int(np.clip(np.searchsorted(self.t, t), 1, self.t.size - 1))
+        w = float(np.clip((t - self.t[k - 1]) / (self.t[k] - self.t[k - 1]), 0.0, 1.0))
+        row = (1.0 - w) * self.psi_table[k - 1] + w * self.psi_table[k]
+        return np.interp(np.asarray(s, dtype=float), self.s, row)
 
 
 def centre_line(
@@ -133,7 +167,7 @@ class PrescribedResult:
 
 def run_prescribed(
     case: str | Path | FluidCase,
-    motion: TravellingWave,
+    motion: TravellingWave | RecordedMotion,
     end_time: float,
     *,
     n_outer: int | None = None,

@@ -1,0 +1,116 @@
+"""What the coupling costs: a coupled run against the fluid alone on the same mesh and steps.
+
+    python benchmarks/bench_coupling_cost.py RUN_DIR --end 0.5 --out results/cost.json
+
+RUN_DIR is the output of ``python -m beam_solver fsi``. Its fluid case is built again from
+its ``scene.json`` (same mesh, time step, PIMPLE settings) into a scratch directory and
+run with the beam's recorded motion prescribed (``beam.npz``, replayed by
+``openfoam_cases.prescribed.RecordedMotion``): pimpleFoam does the same work with no beam
+solver, no accelerator and the motion fixed within each step. Both runs are compared over
+the same steps, [0, end]:
+
+* ``per_step``: wall time per time step, coupled / prescribed;
+* ``per_corrector``: wall time per outer corrector (the overhead of the coupling on the
+  same unit of fluid work: beam solve, accelerator, exchange);
+* ``per_iteration``: coupled wall time per coupling iteration over the prescribed wall
+  time per step: the goal is at most 1.5.
+
+The coupled figures come from the run's own ``coupling.csv``; run both on an otherwise idle
+machine for timings worth comparing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from beam_solver.output import write_json
+from openfoam_cases import build_case
+from openfoam_cases.prescribed import RecordedMotion, run_prescribed
+from peh_scene import parse_scene
+
+
+def coupled_figures(run_dir: Path, end: float) -> dict:
+    """Totals of the coupled run's steps up to ``end`` from its coupling.csv."""
+    with open(run_dir / "coupling.csv", newline="") as f:
+        rows = [r for r in csv.DictReader(f) if float(r["time"]) <= end * (1 + 1e-9)]
+    if not rows:
+        raise SystemExit(f"{run_dir}/coupling.csv: no steps up to t = {end} s")
+    col = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "converged"}
+    parts = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
+    wall = float(sum(col[p].sum() for p in parts))
+    return {
+        "steps": len(rows),
+        "end_time_s": float(col["time"][-1]),
+        "iterations": int(col["iterations"].sum()),
+        "correctors": int(col["correctors"].sum()),
+        "wall_s": wall,
+        **{p: float(col[p].sum()) for p in parts},
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("run_dir", type=Path, help="output directory of a finished coupled run")
+    ap.add_argument("--end", type=float, required=True, help="compare steps up to this time, s")
+    ap.add_argument("--out", type=Path, default=None, help="JSON file (default: stdout only)")
+    args = ap.parse_args(argv)
+
+    run_dir = args.run_dir
+    for name in ("scene.json", "beam.npz", "coupling.csv"):
+        if not (run_dir / name).exists():
+            print(f"{run_dir}: no {name}; is it a finished fsi run?", file=sys.stderr)
+            return 2
+    coupled = coupled_figures(run_dir, args.end)
+    scene = parse_scene(json.loads((run_dir / "scene.json").read_text()))
+    motion = RecordedMotion.from_npz(run_dir / "beam.npz")
+    end = coupled["end_time_s"]
+    with tempfile.TemporaryDirectory(prefix="prescribed-") as tmp:
+        case = build_case(scene, Path(tmp) / "fluid", end_time=end)
+        cells = case.manifest.cells
+        tic = time.perf_counter()
+        result = run_prescribed(case, motion, end * (1 + 1e-9))
+        wall = time.perf_counter() - tic
+    t = result.timings
+    # the first hand-over includes start-up, which the coupled table leaves out as well
+    prescribed = {
+        "steps": int(t.steps),
+        "correctors": int(t.exchanges),
+        "wall_s": wall - t.startup,
+        "fluid_s": t.fluid,
+        "exchange_io_s": t.exchange_io,
+        "external_s": t.external,
+        "startup_s": t.startup,
+    }
+    step_p = prescribed["wall_s"] / prescribed["steps"]
+    summary = {
+        "run": str(run_dir),
+        "cells": cells,
+        "coupled": coupled,
+        "prescribed": prescribed,
+        "per_step": (coupled["wall_s"] / coupled["steps"]) / step_p,
+        "per_corrector": (coupled["wall_s"] / coupled["correctors"])
+        / (prescribed["wall_s"] / prescribed["correctors"]),
+        "per_iteration": (coupled["wall_s"] / coupled["iterations"]) / step_p,
+        "iterations_per_step": coupled["iterations"] / coupled["steps"],
+        "correctors_per_step": {
+            "coupled": coupled["correctors"] / coupled["steps"],
+            "prescribed": prescribed["correctors"] / prescribed["steps"],
+        },
+    }
+    text = json.dumps(summary, indent=2)
+    print(text)
+    if args.out is not None:
+        write_json(args.out, summary)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
