@@ -25,7 +25,7 @@ def test_replays_a_sampled_field_to_its_interpolation_error(tmp_path):
         # theta (2 pi f dt)^2 / 8 = 2.0e-6
         assert rec.psi(q, ti) == pytest.approx(wave.psi(q, ti), abs=6e-5)
         assert rec.psi(s, ti) == pytest.approx(wave.psi(s, ti), abs=2.5e-6)
-    assert rec.psi(q, 2.0) == pytest.approx(wave.psi(q, 1.0), abs=1e-12)  # held at the end
+    assert rec.psi(s, 2.0) == pytest.approx(wave.psi(s, 1.0), abs=1e-12)  # held at the end
 
 
 def test_a_file_without_psi_is_refused(tmp_path):
