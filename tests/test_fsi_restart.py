@@ -73,3 +73,27 @@ def test_a_finished_run_is_extended_by_a_later_end_time(tmp_path):
     res = np.load(tmp_path / "run/beam.npz")
     assert res["t"][-1] == pytest.approx(0.015)
     assert np.all(np.diff(res["t"]) > 0)
+
+
+def test_adaptive_time_step_is_taken_by_the_beam(tmp_path):
+    """With fluid.max_courant pimpleFoam picks each step; the beam follows the exchanged
+    times, the checkpoints still land on the write times and a stopped run resumes."""
+    fluid = {**SCENE["fluid"], "max_courant": 0.3}
+    scene = parse_scene({**SCENE, "fluid": fluid, "time": {"end": 0.01, "rho_inf": 0.8}})
+    run = tmp_path / "run"
+    with pytest.raises(KeyboardInterrupt):
+        run_fsi(scene, run, progress=False, stop_after=14)
+    summary = run_fsi(scene, run, progress=False)
+    assert summary["resumed_from"] == pytest.approx(0.005)
+    rows = (run / "coupling.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    table = np.array([[float(v == "True") if v in ("True", "False") else float(v)
+                       for v in r.split(",")] for r in rows[1:]])  # fmt: skip
+    t, dt = table[:, header.index("time")], table[:, header.index("dt")]
+    assert dt.max() < 0.9e-3  # the Courant limit, not fluid.dt, sets the step
+    assert dt.max() / dt.min() > 1.05  # and it changes during the run
+    np.testing.assert_allclose(np.diff(t), dt[1:], rtol=1e-6)
+    assert t[-1] == pytest.approx(0.01, abs=1e-9)
+    assert np.all(np.diff(t) > 0)  # no step twice after the resume
+    res = np.load(run / "beam.npz")
+    assert res["t"][-1] == pytest.approx(0.01, abs=1e-9)
