@@ -12,7 +12,8 @@ __all__ = ["SceneLoads"]
 
 
 class SceneLoads:
-    """g(t) (n_dofs,): tip dead loads, a half-sine tip pulse and base-excitation inertia.
+    """g(t) (n_dofs,): tip dead loads, gravity, a half-sine tip pulse and base-excitation
+    inertia.
 
     Base excitation a_b(t) = A sin(2 pi f t) transverse to the undeformed axis is
     applied in the frame of the clamp: the load is -M r a_b(t), with r the rigid
@@ -28,6 +29,8 @@ class SceneLoads:
         self.base = None
         if loads is not None:
             self.static = model.tip_load(loads.tip_force, loads.tip_moment)
+            if any(loads.gravity):
+                self.static = self.static + model.weight(loads.gravity)
             self.pulse = loads.pulse
             self.base = loads.base_acceleration
         self._tip_normal = np.zeros(model.n_dofs)

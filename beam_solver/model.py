@@ -76,6 +76,13 @@ class BeamModel:
         self.M_transverse = self.M @ r
         self.electrode = self._electrode()
 
+    def weight(self, gravity: tuple[float, float]) -> np.ndarray:
+        """Nodal loads (n_dofs,) of gravity (x, z), m/s^2: M times the rigid translation,
+        so the consistent mass distributes the weight (a dead load)."""
+        r = np.zeros(self.n_dofs)
+        r[0::3], r[1::3] = gravity
+        return self.M @ r
+
     # ------------------------------------------------------------------ set-up
     def _element_mass(self) -> np.ndarray:
         h = self.elements.h

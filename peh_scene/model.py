@@ -146,6 +146,11 @@ class Pulse(Section):
 class Loads(Section):
     tip_force: tuple[float, float] = Field(default=(0.0, 0.0), description="(x, z) dead load, N")
     tip_moment: float = Field(default=0.0, description="tip moment, N m, counterclockwise")
+    gravity: tuple[float, float] = Field(
+        default=(0.0, 0.0),
+        description="(x, z) acceleration of gravity, m/s^2: a dead load on the beam's mass "
+        "(on from t = 0 in a dynamic run)",
+    )
     base_acceleration: BaseAcceleration | None = None
     pulse: Pulse | None = None
 

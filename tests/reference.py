@@ -72,3 +72,20 @@ def erturk_inman_voltage(omega, R, L, m, EI, theta, Cp, zeta, n_modes=10, x1=0.0
     num = 1j * omega * np.sum(chi * sigma / D)
     den = 1j * omega * Cp + 1.0 / R + 1j * omega * np.sum(chi**2 / D)
     return num / den
+
+
+#: Turek & Hron (2006) structure tests of the FSI flag (0.35 x 0.02 m on the cylinder,
+#: rho_s 1000 kg/m^3, nu 0.4, gravity 2 m/s^2 downwards), 2D St. Venant-Kirchhoff solid,
+#: finest level: displacement of point A (the tip centre), m. CSM1 and CSM2 static
+#: (E = 1.4e6 and 5.6e6 Pa); CSM3 gravity switched on at t = 0 (E = 1.4e6): mean,
+#: amplitude and frequency (Hz) of the undamped oscillation.
+TUREK_HRON_CSM = {
+    "CSM1": {"E": 1.4e6, "ux": -7.187e-3, "uy": -66.10e-3},
+    "CSM2": {"E": 5.6e6, "ux": -0.469e-3, "uy": -16.97e-3},
+    "CSM3": {
+        "E": 1.4e6,
+        "ux": (-14.305e-3, 14.305e-3),
+        "uy": (-63.607e-3, 65.160e-3),
+        "frequency": 1.0995,
+    },
+}

@@ -1,0 +1,138 @@
+"""Turek-Hron FSI2/FSI3: our coupled runs against the published tip displacement.
+
+    python -m beam_solver fsi config/scenes/turek_hron_fsi3.yaml --out runs/fsi3_coarse
+    ... (the same scene with fluid.mesh: medium, fine) ...
+    python benchmarks/turek_hron.py fsi3 runs/fsi3_coarse runs/fsi3_medium runs/fsi3_fine \
+        --out results/turek_hron_fsi3
+
+Per run (one mesh level each): cells, u_y of point A (the flag tip) as mean +- amplitude
+and frequency over the limit cycle, their errors against Turek & Hron (2006), wall time
+(total and per simulated second), coupling iterations and outer correctors per step.
+The iterations are also given for the steps after the IQN-ILS reuse window filled
+(the issue's goal: at most 4 on FSI3 at tolerance 1e-4). Writes ``<out>.json``,
+``<out>.csv`` and ``<out>.png`` (tip history of every level).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from beam_solver.coupling.lco import lco_summary
+from beam_solver.output import write_json, write_text
+
+#: Turek & Hron (2006), Table 12 (FSI2) and 13 (FSI3) finest level: u_y of point A
+#: as mean, amplitude (m) and frequency (Hz).
+PUBLISHED = {
+    "fsi2": {"mean_m": 1.23e-3, "amplitude_m": 80.6e-3, "frequency_hz": 2.0},
+    "fsi3": {"mean_m": 1.48e-3, "amplitude_m": 34.38e-3, "frequency_hz": 5.3},
+}
+
+
+def run_figures(run_dir: Path, benchmark: str) -> dict:
+    """One run's limit cycle and cost against the published values."""
+    summary = json.loads((run_dir / "summary.json").read_text())
+    scene = json.loads((run_dir / "scene.json").read_text())
+    with open(run_dir / "coupling.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    iterations = np.array([float(r["iterations"]) for r in rows])
+    correctors = np.array([float(r["correctors"]) for r in rows])
+    reuse = int(scene["coupling"]["reuse"])
+    t, uy = tip_history(run_dir)
+    lco = lco_summary(t, uy)  # from the record, whatever version wrote the summary
+    ref = PUBLISHED[benchmark]
+    out = {
+        "run": str(run_dir),
+        "mesh": scene["fluid"]["mesh"],
+        "cells": summary["cells"],
+        "dt_s": scene["fluid"]["dt"],
+        "end_s": scene["time"]["end"],
+        "wall_s": summary["seconds"] if summary.get("resumed_from") is None else None,
+        "fluid_s": summary["coupling"]["seconds_fluid"],
+        "iterations_mean": float(iterations.mean()),
+        "iterations_mean_after_reuse": float(iterations[reuse:].mean()),
+        "iterations_max": int(iterations.max()),
+        "correctors_mean": float(correctors.mean()),
+        "unconverged_steps": summary["coupling"]["unconverged_steps"],
+        "limit_cycle": lco["reached"],
+    }
+    if out["wall_s"] is not None:
+        out["wall_per_simulated_s"] = out["wall_s"] / scene["time"]["end"]
+    if lco["reached"]:
+        out.update(
+            mean_m=lco["tip_mean_m"],
+            amplitude_m=lco["tip_amplitude_m"],
+            frequency_hz=lco["frequency_hz"],
+            lco_from_s=lco["start_s"],
+            amplitude_error=lco["tip_amplitude_m"] / ref["amplitude_m"] - 1.0,
+            frequency_error=lco["frequency_hz"] / ref["frequency_hz"] - 1.0,
+        )
+    else:
+        out["reason"] = lco["reason"]
+    return out
+
+
+def tip_history(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Time and u_y of the tip (m) from beam.npz (the beam lies along +x)."""
+    with np.load(run_dir / "beam.npz") as d:
+        z = d["z"][:, -1]
+        return d["t"], z - z[0]
+
+
+def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ref = PUBLISHED[benchmark]
+    fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
+    for run, row in zip(runs, rows):
+        t, uy = tip_history(run)
+        ax.plot(t, 1e3 * uy, lw=0.8, label=f"{row['mesh']} ({row['cells']} cells)")
+    for sign in (-1, 1):
+        ax.axhline(1e3 * (ref["mean_m"] + sign * ref["amplitude_m"]), color="k", ls="--", lw=0.8)
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("u_y of point A, mm")
+    ax.set_title(f"Turek-Hron {benchmark.upper()}: dashed = published mean +- amplitude")
+    ax.legend(loc="upper left")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("benchmark", choices=sorted(PUBLISHED))
+    ap.add_argument("runs", nargs="+", type=Path, help="fsi output directories, coarse first")
+    ap.add_argument("--out", type=Path, required=True, help="output path without suffix")
+    args = ap.parse_args(argv)
+    for run in args.runs:
+        missing = [n for n in ("summary.json", "scene.json", "coupling.csv", "beam.npz")
+                   if not (run / n).exists()]  # fmt: skip
+        if missing:
+            print(f"{run}: no {', '.join(missing)}; is the run finished?", file=sys.stderr)
+            return 2
+    rows = [run_figures(run, args.benchmark) for run in args.runs]
+    result = {"benchmark": args.benchmark, "published": PUBLISHED[args.benchmark], "runs": rows}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    write_json(args.out.with_suffix(".json"), result)
+    buf = io.StringIO()
+    keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k)
+                  if k in rows[0] else 99)  # fmt: skip
+    w = csv.DictWriter(buf, fieldnames=keys)
+    w.writeheader()
+    w.writerows(rows)
+    write_text(args.out.with_suffix(".csv"), buf.getvalue())
+    figure(args.runs, rows, args.benchmark, args.out.with_suffix(".png"))
+    print(json.dumps(result, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
