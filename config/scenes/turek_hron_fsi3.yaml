@@ -11,17 +11,18 @@ beam:
   layers:
     substrate: {E: 6.6666667e6, nu: 0.4, rho: 1000.0, thickness: 0.02}
     piezo: null
-loads: {pulse: {force: 1.0, start: 0.0, duration: 0.05}}
+loads: {pulse: {force: 30.0, start: 0.0, duration: 0.1}}  # about 8 mm at the tip
 fluid:
   geometry: turek_hron
   density: 1000.0
   viscosity: 1.0
   inlet_velocity: 2.0
-  mesh: coarse
+  mesh: coarse  # medium, fine: see benchmarks/turek_hron.py
+  correctors: 2
   dt: 1.0e-3
   outer_correctors: 20
   outer_tolerance: 1.0e-6
   write_interval: 0.1
 coupling: {on_max_iterations: warn}
-time: {end: 8.0, rho_inf: 0.9}
+time: {end: 4.0, rho_inf: 0.9}
 output: {stations: 101, every: 2}
