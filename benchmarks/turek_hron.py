@@ -50,6 +50,8 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
     out = {
         "run": str(run_dir),
         "mesh": scene["fluid"]["mesh"],
+        "wall_grading": scene["fluid"].get("wall_grading", 1.0),
+        "ddt": scene["fluid"].get("ddt", "Euler"),
         "cells": summary["cells"],
         "dt_s": scene["fluid"]["dt"],
         "end_s": scene["time"]["end"],
@@ -93,9 +95,10 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
 
     ref = PUBLISHED[benchmark]
     fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
-    for run, row in zip(runs, rows):
+    for run, row in zip(runs, rows, strict=True):
         t, uy = tip_history(run)
-        ax.plot(t, 1e3 * uy, lw=0.8, label=f"{row['mesh']} ({row['cells']} cells)")
+        label = f"{row['mesh']}, grading {row['wall_grading']:g} ({row['cells']} cells)"
+        ax.plot(t, 1e3 * uy, lw=0.8, label=label)
     for sign in (-1, 1):
         ax.axhline(1e3 * (ref["mean_m"] + sign * ref["amplitude_m"]), color="k", ls="--", lw=0.8)
     ax.set_xlabel("t, s")

@@ -71,6 +71,11 @@ class Fluid(_Section):
     cells_along_beam: PositiveInt | None = Field(
         default=None, description="overrides the mesh level: cells along the beam"
     )
+    wall_grading: Annotated[float, Field(ge=1.0)] = Field(
+        default=1.0,
+        description="turek_hron: outermost over wall cell size around the cylinder and "
+        "beside the flag (1: uniform)",
+    )
     dt: PositiveFloat = Field(
         default=2.0e-4,
         description="fluid time step, s (with max_courant: the first and the largest step)",
@@ -108,6 +113,10 @@ class Fluid(_Section):
     def _case_matches_geometry(self) -> Fluid:
         if self.geometry == "existing" and self.case is None:
             raise ValueError("geometry 'existing' needs a case: {path, beam_patches}")
+        if self.geometry != "turek_hron" and self.wall_grading != 1.0:
+            raise ValueError(
+                f"wall_grading is only used with geometry 'turek_hron' (got '{self.geometry}')"
+            )
         if self.geometry != "existing" and self.case is not None:
             raise ValueError(
                 f"case is only used with geometry 'existing' (got geometry '{self.geometry}')"

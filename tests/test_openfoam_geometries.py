@@ -61,6 +61,26 @@ def test_turek_hron_case(tmp_path):
     assert_allclose(pts[[0, -1]], [[ROOT, 0.2], [0.6, 0.2]])
 
 
+def test_turek_hron_wall_grading(tmp_path):
+    """Graded blocks still meet face to face; the wall cells shrink as the grading says."""
+    reports = {}
+    for grading in (1.0, 3.0):
+        scene = parse_scene(
+            {
+                "beam": {"clamp": [ROOT, 0.2], "length": 0.6 - ROOT, "elements": 20},
+                "time": {"end": 0.01},
+                "fluid": {"geometry": "turek_hron", "wall_grading": grading, "dt": 1e-3},
+            }
+        )
+        reports[grading] = build_case(scene, tmp_path / f"g{grading}").mesh_report
+        assert reports[grading].ok, reports[grading].summary()
+    assert reports[3.0].cells == reports[1.0].cells
+    # smallest cell: at the flag root, graded radially (8 cells) and along the arc
+    # (6 cells) by 3: (3^(1/7) - 1) / (3^(8/7) - 1) * 8 * (3^(1/5) - 1) / (3^(6/5) - 1) * 6
+    expected = 0.543 * 0.539
+    assert reports[3.0].min_volume / reports[1.0].min_volume == pytest.approx(expected, rel=0.1)
+
+
 @pytest.fixture(scope="module")
 def own_case(tmp_path_factory):
     """A plain 2D channel case rotated by 20 degrees about z, with no coupling in it."""

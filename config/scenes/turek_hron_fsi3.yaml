@@ -11,7 +11,7 @@ beam:
   layers:
     substrate: {E: 6.6666667e6, nu: 0.4, rho: 1000.0, thickness: 0.02}
     piezo: null
-loads: {pulse: {force: 30.0, start: 0.0, duration: 0.1}}  # about 8 mm at the tip
+loads: {pulse: {force: 30.0, start: 0.5, duration: 0.1}}  # once the wake has formed
 fluid:
   geometry: turek_hron
   density: 1000.0

@@ -50,5 +50,7 @@ def geometry_for(scene: Scene, refinement: float) -> Geometry:
             raise ValueError(
                 f"the Turek-Hron flag lies along +x, got beam.direction={beam.direction}"
             )
-        return turek_hron(tuple(beam.clamp), beam.length, refinement)
+        return turek_hron(
+            tuple(beam.clamp), beam.length, refinement, wall_grading=fluid.wall_grading
+        )
     raise ValueError(f"unknown geometry '{fluid.geometry}'")

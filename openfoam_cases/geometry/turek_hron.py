@@ -43,7 +43,11 @@ COARSE = {"q": 12, "r": 6, "t": 2, "rad": 8, "f": 16, "w": 40, "b": 6, "a": 6, "
 
 
 def turek_hron(
-    clamp: tuple[float, float], length: float, refinement: float = 1.0, depth: float = 0.01
+    clamp: tuple[float, float],
+    length: float,
+    refinement: float = 1.0,
+    depth: float = 0.01,
+    wall_grading: float = 1.0,
 ) -> Geometry:
     """The benchmark domain around a flag from ``clamp`` (its root on the cylinder) along +x.
 
@@ -53,6 +57,9 @@ def turek_hron(
     length : flag length from the root to the tip, m
     refinement : cells per direction relative to the coarse level
     depth : extrusion thickness in z, m
+    wall_grading : size of the outermost over the wall cell, radially around the cylinder
+        and normal to the flag up to the box (1: uniform); the same cell count resolves
+        the boundary layers that shed the vortices
 
     Raises
     ------
@@ -93,15 +100,18 @@ def turek_hron(
     b_ll, b_lr, b_ur, b_ul = V(x0, y0), V(x1, y0), V(x1, y1), V(x0, y1)
     b_rt, b_rb = V(x1, cy + h), V(x1, cy - h)
     # ring blocks (radial direction = second index: cylinder -> box)
+    G = float(wall_grading)
+    # (arc ends), (box ends), arc angles, cell key, grading along the arc: the two blocks
+    # beside the flag have their small cells at the flag, like the channel rows beside it
     ring = [
-        ((c45, c135), (b_ur, b_ul), 45, 135, "q"),
-        ((c135, c225), (b_ul, b_ll), 135, 225, "q"),
-        ((c225, c315), (b_ll, b_lr), 225, 315, "q"),
-        ((c315, c_ab), (b_lr, b_rb), 315, 360 - ang, "r"),
-        ((c_at, c45), (b_rt, b_ur), ang, 45, "r"),
+        ((c45, c135), (b_ur, b_ul), 45, 135, "q", 1.0),
+        ((c135, c225), (b_ul, b_ll), 135, 225, "q", 1.0),
+        ((c225, c315), (b_ll, b_lr), 225, 315, "q", 1.0),
+        ((c315, c_ab), (b_lr, b_rb), 315, 360 - ang, "r", G),
+        ((c_at, c45), (b_rt, b_ur), ang, 45, "r", 1.0 / G),
     ]
-    for (a0, a1), (o0, o1), d0, d1, key in ring:
-        m.blocks.append(Block((a1, a0, o0, o1), (n(key), n("rad"))))
+    for (a0, a1), (o0, o1), d0, d1, key, g_arc in ring:
+        m.blocks.append(Block((a1, a0, o0, o1), (n(key), n("rad")), (g_arc, G)))
         m.arcs.append(((a0, a1), arc_mid(d0, d1)))
     # channel grid outside the box
     xs = [cx - UPSTREAM, x0, x1, x_tip, cx + DOWNSTREAM]
@@ -120,9 +130,12 @@ def turek_hron(
     ny = [n("b"), n("r"), n("t"), n("r"), n("a")]
     wake = 4.0  # expansion ratio along the wake
 
+    gy_row = {1: 1.0 / G, 3: G}  # rows beside the flag: small cells at the flag
+
     def block(i0: int, j0: int, i1: int, j1: int, cells: tuple[int, int], gx: float = 1.0):
         corners = (g(i0, j0), g(i1, j0), g(i1, j1), g(i0, j1))
-        m.blocks.append(Block(corners, cells, (gx, 1.0)))
+        gy = gy_row.get(j0, 1.0) if j1 == j0 + 1 else 1.0
+        m.blocks.append(Block(corners, cells, (gx, gy)))
 
     block(0, 0, 1, 1, (nx[0], ny[0]))
     block(0, 1, 1, 4, (nx[0], n("q")))  # left of the box, over its whole height
