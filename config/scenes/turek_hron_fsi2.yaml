@@ -17,7 +17,6 @@ fluid:
   viscosity: 1.0
   inlet_velocity: 1.0
   mesh: coarse
-  correctors: 2
   dt: 2.0e-3
   outer_correctors: 20
   outer_tolerance: 1.0e-6

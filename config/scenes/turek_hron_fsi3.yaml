@@ -18,7 +18,6 @@ fluid:
   viscosity: 1.0
   inlet_velocity: 2.0
   mesh: coarse  # medium, fine: see benchmarks/turek_hron.py
-  correctors: 2
   dt: 1.0e-3
   outer_correctors: 20
   outer_tolerance: 1.0e-6
