@@ -13,7 +13,11 @@ the same steps, [0, end]:
 * ``per_corrector``: wall time per outer corrector (the overhead of the coupling on the
   same unit of fluid work: beam solve, accelerator, exchange);
 * ``per_iteration``: coupled wall time per coupling iteration over the prescribed wall
-  time per step: the goal is at most 1.5.
+  time per outer corrector (what one fluid iteration costs alone): the goal is at most 1.5.
+
+``correctors_per_step.prescribed`` is how many outer correctors the fluid needs by itself
+to meet ``fluid.outer_tolerance`` under the same motion: the floor for the coupling
+iterations, whatever the accelerator does.
 
 The coupled figures come from the run's own ``coupling.csv``; run both on an otherwise idle
 machine for timings worth comparing.
@@ -98,7 +102,8 @@ def main(argv: list[str] | None = None) -> int:
         "per_step": (coupled["wall_s"] / coupled["steps"]) / step_p,
         "per_corrector": (coupled["wall_s"] / coupled["correctors"])
         / (prescribed["wall_s"] / prescribed["correctors"]),
-        "per_iteration": (coupled["wall_s"] / coupled["iterations"]) / step_p,
+        "per_iteration": (coupled["wall_s"] / coupled["iterations"])
+        / (prescribed["wall_s"] / prescribed["correctors"]),
         "iterations_per_step": coupled["iterations"] / coupled["steps"],
         "correctors_per_step": {
             "coupled": coupled["correctors"] / coupled["steps"],
