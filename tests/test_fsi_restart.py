@@ -97,3 +97,14 @@ def test_adaptive_time_step_is_taken_by_the_beam(tmp_path):
     assert np.all(np.diff(t) > 0)  # no step twice after the resume
     res = np.load(run / "beam.npz")
     assert res["t"][-1] == pytest.approx(0.01, abs=1e-9)
+
+
+def test_a_run_from_before_a_new_scene_field_still_resumes(tmp_path):
+    """scene.json of an older version lacks fields added since; they take their defaults."""
+    short = parse_scene({**SCENE, "time": {"end": 0.005, "rho_inf": 0.8}})
+    run_fsi(short, tmp_path / "run", progress=False)
+    stored = json.loads((tmp_path / "run/scene.json").read_text())
+    del stored["loads"]["gravity"], stored["fluid"]["wall_grading"]
+    (tmp_path / "run/scene.json").write_text(json.dumps(stored))
+    longer = parse_scene({**SCENE, "time": {"end": 0.008, "rho_inf": 0.8}})
+    assert run_fsi(longer, tmp_path / "run", progress=False)["resumed_from"] == pytest.approx(0.005)

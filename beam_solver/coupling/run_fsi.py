@@ -55,6 +55,20 @@ def _without_end(dump: dict) -> dict:
     return {**dump, "time": {k: v for k, v in (dump.get("time") or {}).items() if k != "end"}}
 
 
+def _stored_scene(path: Path) -> dict | None:
+    """The scene a run was started with, with the defaults of today's scene model (a field
+    added since then takes its default, so the run stays resumable); None when absent or
+    no longer valid."""
+    from peh_scene import SceneError, parse_scene
+
+    if not path.exists():
+        return None
+    try:
+        return parse_scene(json.loads(path.read_text())).model_dump(mode="json")
+    except (SceneError, ValueError):
+        return None
+
+
 def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     """The run's fluid case and restart point: resume a stopped run of the same scene.
 
@@ -68,7 +82,7 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     case_dir = out_dir / "fluid"
     now = scene.model_dump(mode="json")
     if case_dir.exists() and not overwrite:
-        before = json.loads(scene_file.read_text()) if scene_file.exists() else None
+        before = _stored_scene(scene_file)
         if before is None or _without_end(before) != _without_end(now):
             raise ValueError(
                 f"{out_dir}: holds a run of another scene (or an incomplete one); "
