@@ -35,6 +35,9 @@ PUBLISHED = {
 }
 
 
+WALL_PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
+
+
 def run_figures(run_dir: Path, benchmark: str) -> dict:
     """One run's limit cycle and cost against the published values."""
     summary = json.loads((run_dir / "summary.json").read_text())
@@ -55,7 +58,8 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "cells": summary["cells"],
         "dt_s": scene["fluid"]["dt"],
         "end_s": scene["time"]["end"],
-        "wall_s": summary["seconds"] if summary.get("resumed_from") is None else None,
+        # from the per-step table, so a resumed run counts all its steps (not start-up)
+        "wall_s": float(sum(float(r[k]) for r in rows for k in WALL_PARTS)),
         "fluid_s": summary["coupling"]["seconds_fluid"],
         "iterations_mean": float(iterations.mean()),
         "iterations_mean_after_reuse": float(iterations[reuse:].mean()),
@@ -64,8 +68,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "unconverged_steps": summary["coupling"]["unconverged_steps"],
         "limit_cycle": lco["reached"],
     }
-    if out["wall_s"] is not None:
-        out["wall_per_simulated_s"] = out["wall_s"] / scene["time"]["end"]
+    out["wall_per_simulated_s"] = out["wall_s"] / float(rows[-1]["time"])
     if lco["reached"]:
         out.update(
             mean_m=lco["tip_mean_m"],
