@@ -21,6 +21,10 @@ fluid:
   outer_correctors: 20
   outer_tolerance: 1.0e-6
   write_interval: 0.1
-coupling: {on_max_iterations: warn}
+# No reuse of past steps' secant columns: with reuse 8 the iterations grew with the
+# amplitude (2.5 -> 7.4 a step) and the beam failed under an iterate's load at 2.08 s
+# (filter_eps 0.1 did not help: 2.11 s); with reuse 0, 4.0 -> 5.2 a step and no failure
+# to 2.5 s, tip range -78 .. +77 mm (coarse mesh, dt 2e-3).
+coupling: {on_max_iterations: warn, reuse: 0}
 time: {end: 10.0, rho_inf: 0.9}
 output: {stations: 101, every: 2}
