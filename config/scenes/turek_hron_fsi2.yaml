@@ -24,7 +24,8 @@ fluid:
 # No reuse of past steps' secant columns: with reuse 8 the iterations grew with the
 # amplitude (2.5 -> 7.4 a step) and the beam failed under an iterate's load at 2.08 s
 # (filter_eps 0.1 did not help: 2.11 s); with reuse 0, 4.0 -> 5.2 a step and no failure
-# to 2.5 s, tip range -78 .. +77 mm (coarse mesh, dt 2e-3).
+# to 2.5 s, tip range -78 .. +77 mm (coarse mesh, dt 2e-3). It still stops at 3.33 s:
+# the tip rotation grows (to 1.4 rad) while the tip displacement has saturated.
 coupling: {on_max_iterations: warn, reuse: 0}
 time: {end: 10.0, rho_inf: 0.9}
 output: {stations: 101, every: 2}
