@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from .foam import time_directories
+
 __all__ = ["main"]
 
 
@@ -107,15 +109,8 @@ def _prescribed(args: argparse.Namespace) -> int:
 
 def _written_times(path: Path) -> list[str]:
     """Names of the time directories after 0 that hold a moved mesh."""
-    times = []
-    for d in path.iterdir():
-        try:
-            t = float(d.name)
-        except ValueError:
-            continue
-        if t > 0 and (d / "polyMesh/points").is_file():
-            times.append((t, d.name))
-    return [name for _t, name in sorted(times)]
+    moved = (d for t, d in time_directories(path) if t > 0)
+    return [d.name for d in moved if (d / "polyMesh/points").is_file()]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -23,7 +23,7 @@ from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
 from .checkmesh import check_mesh
-from .foam import run_utility
+from .foam import run_utility, time_directories
 from .lumped_point import LumpedAxis, lumped_locations
 
 __all__ = ["build_existing", "INCOMPRESSIBLE_SOLVERS"]
@@ -177,8 +177,8 @@ def build_existing(
             dirs_exist_ok=True,
             ignore=shutil.ignore_patterns("processor*", "postProcessing", "log.*", "comms"),
         )
-        for d in tmp.iterdir():  # only the initial time is kept
-            if d.is_dir() and _is_time(d.name) and float(d.name) != 0:
+        for t, d in time_directories(tmp):  # only the initial time is kept
+            if t != 0:
                 shutil.rmtree(d)
         if not (tmp / "constant/polyMesh/boundary").is_file():
             say("blockMesh")
@@ -231,11 +231,3 @@ def build_existing(
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True

@@ -1,4 +1,5 @@
-"""Finding and running OpenFOAM executables: environment, logs, errors with the log tail."""
+"""Finding and running OpenFOAM executables: environment, logs, errors with the log tail,
+and the time directories they write."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ __all__ = [
     "have_openfoam",
     "log_tail",
     "run_utility",
+    "time_directories",
 ]
 
 #: Installation directory of the Debian OpenFOAM package (``WM_PROJECT_DIR``).
@@ -102,3 +104,17 @@ def run_utility(
                 f"{name} failed on {case} (exit code {proc.returncode})", log, log_tail(log)
             )
     return proc
+
+
+def time_directories(path: str | Path) -> list[tuple[float, Path]]:
+    """The subdirectories of ``path`` named by a time (a case's or a function object's
+    output), with their times, earliest first."""
+    out = []
+    for d in Path(path).iterdir():
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir():
+            out.append((t, d))
+    return sorted(out, key=lambda item: item[0])

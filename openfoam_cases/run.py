@@ -36,7 +36,7 @@ from foamlib import FoamFile
 
 from .case import FluidCase
 from .exchange import ExchangeTimeout, FileExchange
-from .foam import FoamError, foam_env, log_tail
+from .foam import FoamError, foam_env, log_tail, time_directories
 from .lumped_point import format_positions
 from .shim import find_shim, warn_no_shim
 from .traction import TractionSampler
@@ -240,8 +240,8 @@ class FluidRun:
     def _prepare(self) -> None:
         path = self.case.path
         if self.clean:
-            for d in path.iterdir():
-                if d.is_dir() and _is_time(d.name) and float(d.name) > 0:
+            for t, d in time_directories(path):
+                if t > 0:
                     shutil.rmtree(d)
             shutil.rmtree(path / "postProcessing", ignore_errors=True)
         if self.end_time is not None:
@@ -490,11 +490,3 @@ def _float(b: bytes) -> float:
         return float(b)
     except ValueError:
         return math.nan
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True

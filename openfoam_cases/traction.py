@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from .foam import time_directories
+
 __all__ = ["traction_functions", "TractionSampler", "SAMPLER"]
 
 #: Name of the sampling function object (its output is postProcessing/<SAMPLER>/<time>/).
@@ -67,13 +69,8 @@ class TractionSampler:
     def _latest(self) -> Path | None:
         if not self.root.is_dir():
             return None
-        times = []
-        for d in self.root.iterdir():
-            try:
-                times.append((float(d.name), d))
-            except ValueError:
-                continue
-        return max(times)[1] if times else None
+        times = time_directories(self.root)
+        return times[-1][1] if times else None
 
     def update(self) -> None:
         """Read the latest sampled step (call at a new time step)."""

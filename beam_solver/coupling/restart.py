@@ -84,15 +84,9 @@ def _read(path: Path) -> Checkpoint:
 
 
 def _fluid_times(case: Path) -> dict[float, Path]:
-    out = {}
-    for d in case.iterdir():
-        try:
-            t = float(d.name)
-        except ValueError:
-            continue
-        if d.is_dir() and t > 0:
-            out[t] = d
-    return out
+    from openfoam_cases.foam import time_directories
+
+    return {t: d for t, d in time_directories(case) if t > 0}
 
 
 def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
