@@ -10,20 +10,9 @@ when the motion it is given stops changing, or after ``max_outer`` correctors.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-
-@dataclass
-class Hand:
-    time: float
-    time_index: int
-    corrector: int
-    new_step: bool
-    forces: np.ndarray
-    moments: np.ndarray
-    traction: None = None
+from openfoam_cases.run import Exchange
 
 
 class AddedMassFluid:
@@ -49,7 +38,7 @@ class AddedMassFluid:
         n = self.rest.shape[0]
         if self.index == 0:  # start-up: forces of the initial field
             self.index = 1
-            return Hand(self.dt, 1, 0, True, np.zeros((n, 2)), np.zeros(n))
+            return Exchange(self.dt, 1, 0, True, np.zeros((n, 2)), np.zeros(n))
         w = self.w_iter
         forces = self._force(w)
         self.corrector += 1
@@ -65,8 +54,9 @@ class AddedMassFluid:
             self.w_last = None
             if self.index > self.steps:
                 return None
-            return Hand(self.index * self.dt, self.index, 0, True, forces, np.zeros(n))
-        return Hand(self.index * self.dt, self.index, self.corrector, False, forces, np.zeros(n))
+            return Exchange(self.index * self.dt, self.index, 0, True, forces, np.zeros(n))
+        t = self.index * self.dt
+        return Exchange(t, self.index, self.corrector, False, forces, np.zeros(n))
 
     def send_motion(self, points, angles):
         self.w_iter = (np.asarray(points) - self.rest) @ self.normal
