@@ -30,7 +30,7 @@ class SceneLoads:
         if loads is not None:
             self.static = model.tip_load(loads.tip_force, loads.tip_moment)
             if any(loads.gravity):
-                self.static = self.static + model.weight(loads.gravity)
+                self.static = self.static + model.translation_load(loads.gravity)
             self.pulse = loads.pulse
             self.base = loads.base_acceleration
         self._tip_normal = np.zeros(model.n_dofs)

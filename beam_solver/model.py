@@ -70,17 +70,16 @@ class BeamModel:
         self.has_damping = damp.alpha > 0.0 or damp.beta > 0.0
         self.C = damp.alpha * self.M + damp.beta * self.K0
         self.C_banded = damp.alpha * self.M_banded + damp.beta * self.K0_banded
-        # rigid transverse translation of every node: base excitation load -M r a_b
-        r = np.zeros(self.n_dofs)
-        r[0::3], r[1::3] = self.normal
-        self.M_transverse = self.M @ r
+        # base excitation load -M r a_b, r the rigid transverse translation
+        self.M_transverse = self.translation_load(self.normal)
         self.electrode = self._electrode()
 
-    def weight(self, gravity: tuple[float, float]) -> np.ndarray:
-        """Nodal loads (n_dofs,) of gravity (x, z), m/s^2: M times the rigid translation,
-        so the consistent mass distributes the weight (a dead load)."""
+    def translation_load(self, a: tuple[float, float]) -> np.ndarray:
+        """M r (n_dofs,) for the rigid translation r of every node by (x, z) ``a``: the
+        nodal loads of a uniform acceleration field ``a`` (m/s^2) on the consistent mass,
+        gravity's weight for example."""
         r = np.zeros(self.n_dofs)
-        r[0::3], r[1::3] = gravity
+        r[0::3], r[1::3] = a
         return self.M @ r
 
     # ------------------------------------------------------------------ set-up
