@@ -26,15 +26,13 @@ machine for timings worth comparing.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
+from beam_solver.coupling.driver import WALL_PARTS, read_step_records
 from beam_solver.output import write_json
 from openfoam_cases import build_case
 from openfoam_cases.prescribed import RecordedMotion, run_prescribed
@@ -43,20 +41,17 @@ from peh_scene import parse_scene
 
 def coupled_figures(run_dir: Path, end: float) -> dict:
     """Totals of the coupled run's steps up to ``end`` from its coupling.csv."""
-    with open(run_dir / "coupling.csv", newline="") as f:
-        rows = [r for r in csv.DictReader(f) if float(r["time"]) <= end * (1 + 1e-9)]
+    rows = [r for r in read_step_records(run_dir / "coupling.csv") if r.time <= end * (1 + 1e-9)]
     if not rows:
         raise SystemExit(f"{run_dir}/coupling.csv: no steps up to t = {end} s")
-    col = {k: np.array([float(r[k]) for r in rows]) for k in rows[0] if k != "converged"}
-    parts = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
-    wall = float(sum(col[p].sum() for p in parts))
+    parts = {p: float(sum(getattr(r, p) for r in rows)) for p in WALL_PARTS}
     return {
         "steps": len(rows),
-        "end_time_s": float(col["time"][-1]),
-        "iterations": int(col["iterations"].sum()),
-        "correctors": int(col["correctors"].sum()),
-        "wall_s": wall,
-        **{p: float(col[p].sum()) for p in parts},
+        "end_time_s": rows[-1].time,
+        "iterations": sum(r.iterations for r in rows),
+        "correctors": sum(r.correctors for r in rows),
+        "wall_s": sum(parts.values()),
+        **parts,
     }
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from beam_solver.coupling.driver import WALL_PARTS, read_step_records
 from beam_solver.coupling.lco import lco_summary
 from beam_solver.output import write_json, write_text
 
@@ -35,17 +36,13 @@ PUBLISHED = {
 }
 
 
-WALL_PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
-
-
 def run_figures(run_dir: Path, benchmark: str) -> dict:
     """One run's limit cycle and cost against the published values."""
     summary = json.loads((run_dir / "summary.json").read_text())
     scene = json.loads((run_dir / "scene.json").read_text())
-    with open(run_dir / "coupling.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    iterations = np.array([float(r["iterations"]) for r in rows])
-    correctors = np.array([float(r["correctors"]) for r in rows])
+    rows = read_step_records(run_dir / "coupling.csv")
+    iterations = np.array([r.iterations for r in rows])
+    correctors = np.array([r.correctors for r in rows])
     reuse = int(scene["coupling"]["reuse"])
     t, uy = tip_history(run_dir)
     lco = lco_summary(t, uy)  # from the record, whatever version wrote the summary
@@ -59,7 +56,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "dt_s": scene["fluid"]["dt"],
         "end_s": scene["time"]["end"],
         # from the per-step table, so a resumed run counts all its steps (not start-up)
-        "wall_s": float(sum(float(r[k]) for r in rows for k in WALL_PARTS)),
+        "wall_s": float(sum(getattr(r, k) for r in rows for k in WALL_PARTS)),
         "fluid_s": summary["coupling"]["seconds_fluid"],
         "iterations_mean": float(iterations.mean()),
         "iterations_mean_after_reuse": float(iterations[reuse:].mean()),
@@ -68,7 +65,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "unconverged_steps": summary["coupling"]["unconverged_steps"],
         "limit_cycle": lco["reached"],
     }
-    out["wall_per_simulated_s"] = out["wall_s"] / float(rows[-1]["time"])
+    out["wall_per_simulated_s"] = out["wall_s"] / rows[-1].time
     if lco["reached"]:
         out.update(
             mean_m=lco["tip_mean_m"],
@@ -129,8 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_json(args.out.with_suffix(".json"), result)
     buf = io.StringIO()
-    keys = sorted({k for r in rows for k in r}, key=lambda k: list(rows[0]).index(k)
-                  if k in rows[0] else 99)  # fmt: skip
+    keys = list(dict.fromkeys(k for r in rows for k in r))  # first seen first
     w = csv.DictWriter(buf, fieldnames=keys)
     w.writeheader()
     w.writerows(rows)

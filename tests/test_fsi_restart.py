@@ -6,6 +6,7 @@ import shutil
 import numpy as np
 import pytest
 
+from beam_solver.coupling.driver import read_step_records
 from beam_solver.coupling.run_fsi import run_fsi
 from peh_scene import parse_scene
 
@@ -85,11 +86,9 @@ def test_adaptive_time_step_is_taken_by_the_beam(tmp_path):
         run_fsi(scene, run, progress=False, stop_after=14)
     summary = run_fsi(scene, run, progress=False)
     assert summary["resumed_from"] == pytest.approx(0.005)
-    rows = (run / "coupling.csv").read_text().splitlines()
-    header = rows[0].split(",")
-    table = np.array([[float(v == "True") if v in ("True", "False") else float(v)
-                       for v in r.split(",")] for r in rows[1:]])  # fmt: skip
-    t, dt = table[:, header.index("time")], table[:, header.index("dt")]
+    records = read_step_records(run / "coupling.csv")
+    t = np.array([r.time for r in records])
+    dt = np.array([r.dt for r in records])
     assert dt.max() < 0.9e-3  # the Courant limit, not fluid.dt, sets the step
     assert dt.max() / dt.min() > 1.05  # and it changes during the run
     np.testing.assert_allclose(np.diff(t), dt[1:], rtol=1e-6)

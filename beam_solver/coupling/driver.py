@@ -20,9 +20,11 @@ or an adaptive fluid step both work.
 
 from __future__ import annotations
 
+import csv
 import time
 import warnings
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -31,7 +33,14 @@ from ..dynamics import BeamState, DynamicBeam
 from .acceleration import Accelerator
 from .interface import InterfaceMap
 
-__all__ = ["CouplingDriver", "CouplingError", "FluidSide", "StepRecord"]
+__all__ = [
+    "CouplingDriver",
+    "CouplingError",
+    "FluidSide",
+    "StepRecord",
+    "WALL_PARTS",
+    "read_step_records",
+]
 
 
 class CouplingError(RuntimeError):
@@ -57,6 +66,18 @@ class StepRecord:
     seconds_beam: float
     seconds_exchange: float
     seconds_accelerator: float
+
+
+#: The parts of a step's wall time in a StepRecord; together the whole step.
+WALL_PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
+
+
+def read_step_records(path: str | Path) -> list[StepRecord]:
+    """The rows of a run's ``coupling.csv`` (``CouplingDriver.table()``) as step records."""
+    parse = {"int": int, "float": float, "bool": lambda v: v == "True"}
+    kinds = {f.name: parse[f.type] for f in fields(StepRecord)}
+    with open(path, newline="") as f:
+        return [StepRecord(**{k: kinds[k](v) for k, v in row.items()}) for row in csv.DictReader(f)]
 
 
 @dataclass
@@ -246,7 +267,7 @@ class CouplingDriver:
             "iterations_max": int(iters.max()) if iters.size else 0,
             "outer_correctors_mean": float(np.mean([r.correctors for r in rec])) if rec else 0.0,
         }
-        for key in ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator"):
+        for key in WALL_PARTS:
             out[key] = float(sum(getattr(r, key) for r in rec))
         return out
 
