@@ -158,10 +158,11 @@ def run_fsi(
         accelerator.restore(checkpoint.accelerator)
         recorder.restore(checkpoint.recorder)
     # progress in simulated seconds: with an adaptive fluid step the step count is unknown
-    done = beam.checkpoint().step
+    first = beam.checkpoint()  # the start, or the state resumed from
+    done = first.step
     bar = tqdm(
         total=scene.time.end,
-        initial=beam.checkpoint().t,
+        initial=first.t,
         desc="fsi",
         unit="s",
         bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4f}/{total:g} s "
