@@ -227,6 +227,11 @@ class Coupling(Section):
     reuse: Annotated[int, Field(ge=0)] = Field(
         default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
     )
+    rotation: Literal["zone", "node"] = Field(
+        default="zone",
+        description="rotation handed to a lumped point (and its moment's way back): the mean "
+        "beam rotation over the point's force zone, or the beam rotation at the point",
+    )
     filter: Literal["QR1", "QR2"] = "QR2"
     filter_eps: PositiveFloat = Field(default=1e-2, description="IQN-ILS QR filter limit")
     on_max_iterations: Literal["error", "warn"] = Field(

@@ -7,6 +7,14 @@ around it (S, a sparse sampler), and its load goes to those nodes by the
 transpose, g = S^T f: the two maps are work-conjugate, so the exchange neither
 creates nor loses energy. On a node the maps are the identity.
 
+A lumped point's zone moves as one rigid piece in the fluid. Its rotation is by
+default the mean beam rotation over the zone (``rotation="zone"``; the zones end
+half-way between points, as OpenFOAM shares the faces), and the zone's moment
+returns spread over the zone by the transpose. The beam rotation at the point
+itself (``"node"``) hands the fluid every kink of the beam there and puts the
+whole moment on one node: a jump of M / EI in curvature that the fluid then sees
+again through the point's rotation.
+
 The interface unknown handed to the accelerator is the lumped-point
 displacement with rotations scaled by the spacing of the points, so that
 translations and rotations weigh alike in its norm.
@@ -15,14 +23,35 @@ translations and rotations weigh alike in its norm.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..model import BeamModel
 
 __all__ = ["InterfaceMap"]
 
 
+def _zone_means(model: BeamModel, s_points: np.ndarray) -> sp.csr_matrix:
+    """(n, n_dofs) map of the beam DOFs to the mean rotation over each lumped point's zone.
+
+    psi is linear between nodes, so the trapezoid rule over the nodes inside a zone and
+    its two ends is exact.
+    """
+    ends = np.concatenate([[0.0], 0.5 * (s_points[1:] + s_points[:-1]), [model.length]])
+    rows = []
+    for a, b in zip(ends[:-1], ends[1:]):
+        inner = model.s_nodes[(model.s_nodes > a) & (model.s_nodes < b)]
+        knots = np.concatenate([[a], inner, [b]])
+        w = np.zeros(knots.size)
+        h = np.diff(knots)
+        w[:-1] += 0.5 * h
+        w[1:] += 0.5 * h
+        _, _, S = model.sampler(knots)
+        rows.append(sp.csr_matrix(w / (b - a)) @ S)
+    return sp.vstack(rows, format="csr")
+
+
 class InterfaceMap:
-    def __init__(self, model: BeamModel, s_points: np.ndarray):
+    def __init__(self, model: BeamModel, s_points: np.ndarray, rotation: str = "zone"):
         s_points = np.asarray(s_points, dtype=float)
         if s_points.ndim != 1 or s_points.size < 2:
             raise ValueError(f"lumped points: need at least 2 arc lengths, got {s_points!r}")
@@ -36,6 +65,10 @@ class InterfaceMap:
         self.s = s_points
         self.n = s_points.size
         self.Su, self.Sw, self.Spsi = model.sampler(s_points)
+        if rotation == "zone":
+            self.Spsi = _zone_means(model, s_points)
+        elif rotation != "node":
+            raise ValueError(f"rotation: expected 'zone' or 'node', got {rotation!r}")
         self.scale = model.length / (self.n - 1)
         self.rest = model.elements.X[0] + s_points[:, None] * model.axis[None, :]
 

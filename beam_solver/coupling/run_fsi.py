@@ -144,7 +144,7 @@ def run_fsi(
         model, scene.time.rho_inf, scene.newton.tolerance, scene.newton.max_iterations
     )
     loads = SceneLoads(model, scene)
-    iface = InterfaceMap(model, np.asarray(case.s))
+    iface = InterfaceMap(model, np.asarray(case.s), scene.coupling.rotation)
     recorder = Recorder(model, scene.output.stations)
     accelerator = accelerator_for(scene, iface.n)
     if checkpoint is None:
