@@ -55,16 +55,26 @@ def _without_end(dump: dict) -> dict:
     return {**dump, "time": {k: v for k, v in (dump.get("time") or {}).items() if k != "end"}}
 
 
+#: Fields added with a default that differs from what runs did before them: a stored
+#: scene without the field ran with this value.
+_BEFORE_FIELD = {("coupling", "rotation"): "node"}
+
+
 def _stored_scene(path: Path) -> dict | None:
     """The scene a run was started with, with the defaults of today's scene model (a field
-    added since then takes its default, so the run stays resumable); None when absent or
-    no longer valid."""
+    added since then takes its default, so the run stays resumable, unless the run did
+    otherwise before the field existed: ``_BEFORE_FIELD``); None when absent or no longer
+    valid."""
     from peh_scene import SceneError, parse_scene
 
     if not path.exists():
         return None
     try:
-        return parse_scene(json.loads(path.read_text())).model_dump(mode="json")
+        stored = json.loads(path.read_text())
+        for (section, key), value in _BEFORE_FIELD.items():
+            if isinstance(stored.get(section), dict):
+                stored[section].setdefault(key, value)
+        return parse_scene(stored).model_dump(mode="json")
     except (SceneError, ValueError):
         return None
 
