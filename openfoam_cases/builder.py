@@ -266,19 +266,25 @@ def write_controls(
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
 
 
+#: fluid.mesh_motion -> OpenFOAM motion solver (both solve for cellDisplacement)
+MOTION_SOLVERS = {"laplacian": "displacementLaplacian", "sbr_stress": "displacementSBRStress"}
+
+
 def write_coupling(
     case: Path,
     beam_patches: list[str] | tuple[str, ...],
     axis: LumpedAxis,
     s: Any,
     density: float,
+    mesh_motion: str = "laplacian",
 ) -> None:
     """What any case needs to move with the beam: motion solver, coupler, comms dir."""
+    solver = MOTION_SOLVERS[mesh_motion]
     with FoamFile(case / "constant/dynamicMeshDict") as f:
         f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
         f["motionSolverLibs"] = ["fvMotionSolvers"]
-        f["solver"] = "displacementLaplacian"
-        f["displacementLaplacianCoeffs"] = {
+        f["solver"] = solver
+        f[f"{solver}Coeffs"] = {
             "diffusivity": ("quadratic", "inverseDistance", list(beam_patches))
         }
     write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
@@ -385,7 +391,7 @@ def build_case(
         )
         depth = geometry.mesh.depth
         axis = LumpedAxis(tuple(beam.clamp), beam.direction, 0.5 * depth)
-        write_coupling(tmp, geometry.beam_patches, axis, s, fluid.density)
+        write_coupling(tmp, geometry.beam_patches, axis, s, fluid.density, fluid.mesh_motion)
         say("checkMesh")
         report = check_mesh(tmp)
         say(report.summary())

@@ -105,6 +105,12 @@ class Fluid(_Section):
         description="lumped points along the beam (none: beam nodes thinned to at most one per "
         "two fluid cells along the beam)",
     )
+    mesh_motion: Literal["laplacian", "sbr_stress"] = Field(
+        default="laplacian",
+        description="mesh motion solver: displacementLaplacian, or displacementSBRStress "
+        "(solid-body rotations cost it no stress: for large beam rotations); both with "
+        "quadratic inverse-distance diffusivity from the beam",
+    )
     viscous_traction: bool = Field(
         default=False, description="add wall shear stress to the beam load (lagged one step)"
     )

@@ -38,7 +38,7 @@ def _zone_means(model: BeamModel, s_points: np.ndarray) -> sp.csr_matrix:
     """
     ends = np.concatenate([[0.0], 0.5 * (s_points[1:] + s_points[:-1]), [model.length]])
     rows = []
-    for a, b in zip(ends[:-1], ends[1:]):
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
         inner = model.s_nodes[(model.s_nodes > a) & (model.s_nodes < b)]
         knots = np.concatenate([[a], inner, [b]])
         w = np.zeros(knots.size)
