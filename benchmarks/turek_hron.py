@@ -54,6 +54,9 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "ddt": scene["fluid"].get("ddt", "Euler"),
         "cells": summary["cells"],
         "dt_s": scene["fluid"]["dt"],
+        "rho_inf": scene["time"]["rho_inf"],
+        # runs from before the field took nodal rotations
+        "rotation": scene["coupling"].get("rotation", "node"),
         "end_s": scene["time"]["end"],
         # from the per-step table, so a resumed run counts all its steps (not start-up)
         "wall_s": float(sum(getattr(r, k) for r in rows for k in WALL_PARTS)),
