@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from peh_scene import load_scene_or_exit
+from peh_scene import add_scene_arguments, load_scene_or_exit
 
 from .dynamics import NewtonError
 
@@ -29,7 +29,7 @@ def _parser() -> argparse.ArgumentParser:
         "from the clamp), axial [ns], x, z, psi [nt, ns] at output.stations stations, and "
         "voltage [nt] when the scene has a circuit. Static scenes: t is the load factor.",
     )
-    run.add_argument("scene", help="scene YAML file")
+    add_scene_arguments(run)
     run.add_argument("--out", required=True, help="output directory (created)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     fsi = sub.add_parser(
@@ -39,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
         "per PIMPLE outer corrector, IQN-ILS acceleration (scene 'coupling'). Writes "
         "DIR/fluid (the OpenFOAM case), DIR/beam.npz, DIR/coupling.csv, DIR/summary.json.",
     )
-    fsi.add_argument("scene", help="scene YAML file with fluid and time sections")
+    add_scene_arguments(fsi, "scene YAML file with fluid and time sections")
     fsi.add_argument("--out", required=True, help="run directory (created)")
     fsi.add_argument("--overwrite", action="store_true", help="replace an existing fluid case")
     fsi.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -49,14 +49,14 @@ def _parser() -> argparse.ArgumentParser:
         description="Natural frequencies (Hz) of the clamped beam about its undeformed state. "
         "With a circuit in the scene, the open-circuit frequencies are printed too.",
     )
-    modes.add_argument("scene", help="scene YAML file")
+    add_scene_arguments(modes)
     modes.add_argument("--n", type=int, default=5, help="number of modes (default 5)")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    scene = load_scene_or_exit(args.scene)
+    scene = load_scene_or_exit(args.scene, args.set)
     try:
         if args.command == "modes":
             from .modal import modes

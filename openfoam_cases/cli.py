@@ -21,7 +21,7 @@ def _build(args: argparse.Namespace) -> int:
 
     from .builder import BuildError, build_case
 
-    scene = load_scene_or_exit(args.scene)
+    scene = load_scene_or_exit(args.scene, args.set)
     try:
         case = build_case(
             scene,
@@ -121,7 +121,9 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build", help="write a pimpleFoam case from a scene")
-    b.add_argument("scene", help="scene YAML file with a fluid: section")
+    from peh_scene import add_scene_arguments
+
+    add_scene_arguments(b, "scene YAML file with a fluid: section")
     b.add_argument("--out", required=True, help="case directory to create")
     b.add_argument("--end-time", type=float, default=None, help="s (default: scene time.end)")
     b.add_argument("--overwrite", action="store_true", help="replace an existing case")

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from .load import load_scene_or_exit
+from .load import add_scene_arguments, load_scene_or_exit
 from .model import Scene
 
 
@@ -16,13 +16,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     sub = parser.add_subparsers(dest="command", required=True)
     check = sub.add_parser("check", help="validate a scene and print it with all defaults filled")
-    check.add_argument("scene", help="scene YAML file")
+    add_scene_arguments(check)
     sub.add_parser("schema", help="print the JSON schema of a scene")
     args = parser.parse_args(argv)
     if args.command == "schema":
         print(json.dumps(Scene.model_json_schema(), indent=2))
         return 0
-    scene = load_scene_or_exit(args.scene)
+    scene = load_scene_or_exit(args.scene, args.set)
     print(scene.model_dump_json(indent=2))
     return 0
 

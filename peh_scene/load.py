@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import difflib
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -12,7 +14,14 @@ from pydantic import BaseModel, ValidationError
 
 from .model import Scene
 
-__all__ = ["SceneError", "load_scene", "parse_scene", "load_scene_or_exit"]
+__all__ = [
+    "SceneError",
+    "load_scene",
+    "parse_scene",
+    "load_scene_or_exit",
+    "apply_overrides",
+    "add_scene_arguments",
+]
 
 
 class SceneError(ValueError):
@@ -66,8 +75,47 @@ def parse_scene(data: Any, source: str = "<scene>") -> Scene:
         raise SceneError(source, [_describe(e) for e in exc.errors()]) from None
 
 
-def load_scene(path: str | Path) -> Scene:
-    """Read and validate a scene YAML file; raises :class:`SceneError` listing every problem."""
+def apply_overrides(data: Any, overrides: Sequence[str], source: str = "<scene>") -> dict:
+    """The scene mapping with ``KEY.PATH=VALUE`` settings applied (VALUE read as YAML).
+
+    A study fans out one scene file into many runs this way, e.g.
+    ``fluid.inlet_velocity=10.3`` or ``circuit.electrode=[0.4, 0.7]``; sections that are
+    absent are created. The result is validated as usual, so a misspelt key is reported
+    like one in the file.
+    """
+    data = copy.deepcopy(data) if data is not None else {}
+    problems = []
+    for item in overrides:
+        path, sep, text = item.partition("=")
+        keys = path.strip().split(".")
+        if not sep or not all(keys):
+            problems.append(f"--set {item!r}: expected KEY.PATH=VALUE, e.g. fluid.dt=1e-4")
+            continue
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            problems.append(f"--set {path}: value {text!r} is not valid YAML ({exc})")
+            continue
+        node = data
+        for depth, key in enumerate(keys[:-1]):
+            child = node.get(key) if isinstance(node, dict) else None
+            if child is None:
+                child = node[key] = {}
+            if not isinstance(child, dict):
+                where = ".".join(keys[: depth + 1])
+                problems.append(f"--set {path}: {where} is a value ({child!r}), not a section")
+                break
+            node = child
+        else:
+            node[keys[-1]] = value
+    if problems:
+        raise SceneError(source, problems)
+    return data
+
+
+def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
+    """Read and validate a scene YAML file, with ``overrides`` (``KEY.PATH=VALUE``) applied;
+    raises :class:`SceneError` listing every problem."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -77,14 +125,31 @@ def load_scene(path: str | Path) -> Scene:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise SceneError(str(path), [f"not valid YAML: {exc}"]) from None
+    if overrides:
+        if data is not None and not isinstance(data, dict):
+            return parse_scene(data, str(path))  # reports the top level
+        data = apply_overrides(data, overrides, str(path))
     return parse_scene(data, str(path))
 
 
-def load_scene_or_exit(path: str | Path) -> Scene:
+def load_scene_or_exit(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
     """For command lines: the scene, or one line per problem on stderr and exit status 2."""
     try:
-        return load_scene(path)
+        return load_scene(path, overrides)
     except SceneError as exc:
         for line in exc.problems:
             print(f"{exc.source}: {line}", file=sys.stderr)
         raise SystemExit(2) from None
+
+
+def add_scene_arguments(parser, help: str = "scene YAML file") -> None:
+    """The scene argument of every command line, and its repeatable ``--set``."""
+    parser.add_argument("scene", help=help)
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY.PATH=VALUE",
+        help="change one scene value (VALUE in YAML; repeatable), e.g. "
+        "--set fluid.inlet_velocity=10.3 --set 'circuit.electrode=[0.4, 0.7]'",
+    )

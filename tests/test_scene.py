@@ -73,3 +73,52 @@ def test_cli_refuses_a_bad_scene_and_writes_nothing(tmp_path):
 )
 def test_shipped_scenes_are_valid(path):
     load_scene(path)
+
+
+def test_overrides_change_one_value_each_and_create_sections(tmp_path):
+    path = tmp_path / "flag.yaml"
+    path.write_text("beam: {elements: 40}\nfluid: {inlet_velocity: 15.0}\ntime: {end: 1.0}\n")
+    scene = load_scene(
+        path, ["fluid.inlet_velocity=10.3", "circuit.electrode=[0.4, 0.7]", "time.end=0.5"]
+    )
+    assert scene.fluid.inlet_velocity == 10.3
+    assert tuple(scene.circuit.electrode) == (0.4, 0.7)
+    assert scene.time.end == 0.5 and scene.beam.elements == 40
+    assert load_scene(path).fluid.inlet_velocity == 15.0  # the file is left as it was
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        (
+            "fluid.inlet_velocty=10",
+            "fluid.inlet_velocty: unknown key (did you mean 'inlet_velocity'?)",
+        ),
+        ("fluid.dt=-1", "fluid.dt: Input should be greater than 0"),
+        (
+            "beam.elements.n=3",
+            "--set beam.elements.n: beam.elements is a value (40), not a section",
+        ),
+        ("fluid", "--set 'fluid': expected KEY.PATH=VALUE"),
+        ("fluid.dt=[1", "--set fluid.dt: value '[1' is not valid YAML"),
+    ],
+)
+def test_a_bad_override_names_itself(tmp_path, override, message):
+    path = tmp_path / "flag.yaml"
+    path.write_text("beam: {elements: 40}\n")
+    with pytest.raises(SceneError) as err:
+        load_scene(path, [override])
+    assert len(err.value.problems) == 1
+    assert err.value.problems[0].startswith(message), err.value.problems
+
+
+def test_cli_takes_overrides(tmp_path):
+    path = tmp_path / "flag.yaml"
+    path.write_text("beam: {elements: 40}\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "peh_scene", "check", str(path), "--set", "beam.elements=12"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert yaml.safe_load(proc.stdout)["beam"]["elements"] == 12
