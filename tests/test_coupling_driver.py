@@ -18,7 +18,9 @@ from beam_solver.loads import SceneLoads
 RATIO = 5.0  # added mass / beam mass, as for the paper's flag (rho_f L / rhoA)
 
 
-def _coupled(scene, accelerator, steps_per_period=40, periods=3, on_max="error"):
+def _coupled(
+    scene, accelerator, steps_per_period=40, periods=3, on_max="error", predictor="beam"
+):
     sc = scene(
         beam={"elements": 20},
         loads={"pulse": {"force": 1e-3, "start": 0.0, "duration": 0.2}},
@@ -50,6 +52,7 @@ def _coupled(scene, accelerator, steps_per_period=40, periods=3, on_max="error")
         external_load=loads,
         on_max_iterations=on_max,
         on_commit=lambda s: tips.append((s.t, s.d[-2])),
+        predictor=predictor,
     )
     drv.run()
     return drv, np.array(tips), f_wet
@@ -91,3 +94,18 @@ def test_unconverged_steps_stop_or_are_counted(scene):
             scene, Aitken(omega0=0.01, tol=1e-14, atol=0.0), periods=0.2, on_max="warn"
         )
     assert drv.summary()["unconverged_steps"] > 0
+
+
+def test_predictors_start_the_step_differently_and_end_alike(scene):
+    beam, a, _ = _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-9))
+    taylor, b, _ = _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-9), predictor="taylor")
+    np.testing.assert_allclose(a[:, 0], b[:, 0])
+    np.testing.assert_allclose(a[:, 1], b[:, 1], atol=1e-6 * np.abs(a[:, 1]).max())
+    assert taylor.summary()["unconverged_steps"] == 0
+    first = [r.iterations for r in beam.records], [r.iterations for r in taylor.records]
+    assert first[0] != first[1]  # a different first iterate
+
+
+def test_predictor_is_checked(scene):
+    with pytest.raises(ValueError, match="predictor: expected"):
+        _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-6), periods=0.1, predictor="cubic")

@@ -110,6 +110,8 @@ class CouplingDriver:
     external_load : callable t -> (n_dofs,) loads that are not the fluid's (pulse, ...)
     on_max_iterations : "error" or "warn" when a step ends unconverged
     on_commit : callable(state) after each committed step (recording, checkpoints)
+    predictor : first motion of a step: "beam" solves the step under the last step's
+        forces; "taylor" extrapolates the committed state, d + dt v + dt^2 a / 2
     """
 
     def __init__(
@@ -121,7 +123,11 @@ class CouplingDriver:
         external_load=None,
         on_max_iterations: str = "error",
         on_commit=None,
+        predictor: str = "beam",
     ):
+        if predictor not in ("beam", "taylor"):
+            raise ValueError(f"predictor: expected 'beam' or 'taylor', got {predictor!r}")
+        self.predictor = predictor
         self.beam = beam
         self.fluid = fluid
         self.interface = interface
@@ -183,8 +189,11 @@ class CouplingDriver:
             self._step.fluid_start = self._timings.fluid
             self._step.exchange_start = self._timings.exchange_io
         self.accelerator.start_step()
-        trial = self._solve(load)  # predictor: this step under the last step's forces
-        self._send(self.interface.vector(trial.d))
+        if self.predictor == "taylor":
+            d = committed.d + dt * committed.v + 0.5 * dt**2 * committed.a
+        else:  # this step under the last step's forces
+            d = self._solve(load).d
+        self._send(self.interface.vector(d))
 
     def _iterate(self, load: np.ndarray) -> None:
         st = self._step

@@ -207,6 +207,7 @@ def run_fsi(
         external_load=loads,
         on_max_iterations=scene.coupling.on_max_iterations,
         on_commit=on_commit,
+        predictor=scene.coupling.predictor,
     )
     if checkpoint is not None:
         driver.restore(checkpoint.records, checkpoint.unconverged_steps)
