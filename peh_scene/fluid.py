@@ -107,9 +107,10 @@ class Fluid(_Section):
     )
     mesh_motion: Literal["laplacian", "sbr_stress"] = Field(
         default="laplacian",
-        description="mesh motion solver: displacementLaplacian, or displacementSBRStress "
-        "(solid-body rotations cost it no stress: for large beam rotations); both with "
-        "quadratic inverse-distance diffusivity from the beam",
+        description="mesh motion solver, both with quadratic inverse-distance diffusivity "
+        "from the beam: displacementLaplacian, or displacementSBRStress (keeps the mesh "
+        "valid at larger tip rotations, but its explicit part moves the mesh again on every "
+        "outer corrector, so PIMPLE's residuals stall: up to outer_correctors a step)",
     )
     viscous_traction: bool = Field(
         default=False, description="add wall shear stress to the beam load (lagged one step)"

@@ -123,6 +123,26 @@ def test_prescribed_large_motion_keeps_mesh_valid(tmp_path):
 
 
 @pytest.mark.slow
+def test_sbr_stress_mesh_motion_survives_a_tip_rotation_of_1_2_rad(tmp_path):
+    """The motion of the test above with twice the tip rotation (1.2 rad): the Laplacian
+    mesh motion turns a face inside out at one extreme (measured: 1 incorrectly oriented
+    face, skewness 4.66 at t = 0.175 s); displacementSBRStress keeps every face valid."""
+    case = build_case(
+        scene(cells=20, dt=5e-4, outer=3, write_interval=0.025, mesh_motion="sbr_stress"),
+        tmp_path / "c",
+        end_time=0.3,
+    )
+    wave = TravellingWave.with_tip(0.58, 0.15, 1.2, frequency=10.0, ramp=0.05)
+    result = run_prescribed(case, wave, 0.3, progress=False)
+    assert result.time[-1] == pytest.approx(0.3 - 5e-4)
+    assert result.max_continuity < 1e-6
+    for t in ("0.125", "0.175", "0.225", "0.275"):
+        report = check_mesh(case.path, t)
+        assert report.ok, report.summary()
+        assert report.max_skewness < 1.5, report.summary()
+
+
+@pytest.mark.slow
 def test_drag_converges_with_mesh_and_time_step(tmp_path):
     """Viscous drag of the rigid flag at zero incidence after the start-up (t = 0.3 s) on
     three meshes (sqrt 2 per level) with the time step refined alongside; observed order."""
