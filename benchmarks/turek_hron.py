@@ -100,7 +100,9 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
     fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
     for run, row in zip(runs, rows, strict=True):
         t, uy = tip_history(run)
-        label = f"{row['mesh']}, grading {row['wall_grading']:g} ({row['cells']} cells)"
+        label = f"{row['mesh']} ({row['cells']} cells), {row['rotation']} rotations"
+        if row["wall_grading"] != 1.0:
+            label += f", grading {row['wall_grading']:g}"
         ax.plot(t, 1e3 * uy, lw=0.8, label=label)
     for sign in (-1, 1):
         ax.axhline(1e3 * (ref["mean_m"] + sign * ref["amplitude_m"]), color="k", ls="--", lw=0.8)
