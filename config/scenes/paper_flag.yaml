@@ -3,7 +3,7 @@
 # Measured (backward time scheme, zone rotations): flutters by itself after the tip
 # pulse and reaches a limit cycle from t = 0.26 s: 23.85 Hz, tip amplitude 0.115 m,
 # peak voltage 32.5 V; 2.52 coupling iterations a step (3 of 3000 steps unconverged,
-# warned), 6.45 outer correctors; about 15 min on an idle core.
+# warned), 6.45 outer correctors; 43 min with three other runs sharing the 2 cores.
 #   python -m beam_solver fsi config/scenes/paper_flag.yaml --out results/paper_flag
 beam: {elements: 116}
 circuit: {electrode: [0.12, 0.7], resistance: 5.0e4, coupling: two_way}
