@@ -5,6 +5,11 @@
 # peak voltage 32.5 V; 2.52 coupling iterations a step (3 of 3000 steps unconverged,
 # warned), 6.45 outer correctors; 43 min with three other runs sharing the 2 cores.
 #   python -m beam_solver fsi config/scenes/paper_flag.yaml --out results/paper_flag
+# Top of the range, --set fluid.inlet_velocity=16.8 --set fluid.density=17.8: the
+# Laplacian mesh motion fails at t = 0.209 s (tip rotation 1.1 rad); with
+# --set fluid.mesh_motion=sbr_stress the flag flutters on to 0.5 s at about 26.6 Hz,
+# tip -120..-136 / +122..+134 mm and peak voltage 37.4-40.2 V per period (within 5 %, not
+# yet a limit cycle by the 2 % test), at 18.7 outer correctors a step.
 beam: {elements: 116}
 circuit: {electrode: [0.12, 0.7], resistance: 5.0e4, coupling: two_way}
 loads: {pulse: {force: 2.0, start: 0.005, duration: 0.01}}
