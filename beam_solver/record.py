@@ -76,6 +76,22 @@ class Recorder:
         self.phi = np.concatenate([state["phi"], np.empty(max(n, 16))])
         self.n = n
 
+    def short_wave_rotation(self) -> dict[str, float]:
+        """The largest departure of a node's rotation from the mean of its neighbours,
+        max |psi_i - (psi_(i-1) + psi_(i+1)) / 2| over the interior nodes and the recorded
+        steps, and when it occurred.
+
+        On a uniform mesh a smooth field gives h^2 |psi''| / 2 (about 1e-3 rad for a
+        flapping flag); a zig-zag of amplitude e between nodes adds 2 e. A value that grows
+        during a run is a short-wave instability, not the flutter.
+        """
+        psi = self.d[: self.n, 2::3]
+        if self.n == 0 or psi.shape[1] < 3:
+            return {"max_rad": 0.0, "at_s": 0.0}
+        per_step = np.abs(psi[:, 1:-1] - 0.5 * (psi[:, 2:] + psi[:, :-2])).max(axis=1)
+        k = int(np.argmax(per_step))
+        return {"max_rad": float(per_step[k]), "at_s": float(self.t[k])}
+
     def result(self, scene: Scene, with_voltage: bool, summary: dict) -> BeamResult:
 
         m = self.model

@@ -60,3 +60,23 @@ def test_distributed_couple_bends_the_beam_smoothly(model, rotation, bound):
         assert error < bound
     else:
         assert 0.04 < error < 0.06
+
+
+def test_short_wave_rotation_sees_a_zig_zag_not_a_smooth_bend(model):
+    from beam_solver.record import Recorder
+
+    rec = Recorder(model, 11)
+    h = model.length / (model.n_nodes - 1)
+    d = np.zeros(model.n_dofs)
+    d[2::3] = 3.0 * model.s_nodes**2  # smooth: departure a h^2 at every interior node
+    rec.add(0.0, d, 0.0)
+    zig = d.copy()
+    zig[2::3] += 1e-3 * (-1.0) ** np.arange(model.n_nodes)  # + a zig-zag of 1e-3 rad
+    rec.add(0.1, zig, 0.0)
+    rec.add(0.2, d, 0.0)
+    out = rec.short_wave_rotation()
+    assert out["at_s"] == 0.1
+    assert out["max_rad"] == pytest.approx(3.0 * h**2 + 2e-3, rel=1e-9)
+    smooth = Recorder(model, 11)
+    smooth.add(0.0, d, 0.0)
+    assert smooth.short_wave_rotation()["max_rad"] == pytest.approx(3.0 * h**2, rel=1e-9)

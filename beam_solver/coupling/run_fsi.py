@@ -231,6 +231,7 @@ def run_fsi(
         "cells": case.manifest.cells,
         "lumped_points": int(iface.n),
         "beam_newton_iterations": beam.stats.newton_iterations,
+        "short_wave_rotation": recorder.short_wave_rotation(),
     }
     if result.voltage is not None and result.voltage.size:
         summary["voltage_max_abs"] = float(np.max(np.abs(result.voltage)))
