@@ -21,15 +21,14 @@ fluid:
   outer_correctors: 20
   outer_tolerance: 1.0e-6
   write_interval: 0.1
-# No reuse of past steps' secant columns (measured with the nodal rotations of earlier
-# versions: with reuse 8 the iterations grew with the amplitude, 2.5 -> 7.4 a step, and
-# the beam failed under an iterate's load at 2.08 s; reuse 0: 4.0 -> 5.2 a step).
 # rho_inf 0.6: with 0.9 the coarse run broke up at 4.07 s into a zig-zag of the beam at
 # twice the lumped-point spacing (growing from 3.0 s); 0.6 damps it (the beam's
 # 2 Hz motion is untouched: tip range at 3.0-3.5 s the same to 0.05 mm) and the run
 # reaches its limit cycle: coarse 79.0 mm at 1.974 Hz; medium (run with 0.9, which it
-# survived to 6 s) 79.5 mm at 1.971 Hz
-# (benchmarks/measured/turek_hron_fsi2.*).
-coupling: {on_max_iterations: warn, reuse: 0}
+# survived to 6 s) 79.5 mm at 1.971 Hz (benchmarks/measured/turek_hron_fsi2.*, both
+# with coupling.reuse 0). The default reuse of 8 steps gives the same limit cycle on the
+# coarse mesh (79.0 mm, 1.976 Hz) in 1.96 coupling iterations a step instead of 3.69;
+# it was harmful (iterations growing, failure at 2.08 s) only with nodal rotations.
+coupling: {on_max_iterations: warn}
 time: {end: 6.0, rho_inf: 0.6}
 output: {stations: 101, every: 2}
