@@ -55,6 +55,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "cells": summary["cells"],
         "dt_s": scene["fluid"]["dt"],
         "rho_inf": scene["time"]["rho_inf"],
+        "reuse": reuse,
         # runs from before the field took nodal rotations
         "rotation": scene["coupling"].get("rotation", "node"),
         "end_s": scene["time"]["end"],
@@ -100,7 +101,10 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
     fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
     for run, row in zip(runs, rows, strict=True):
         t, uy = tip_history(run)
-        label = f"{row['mesh']} ({row['cells']} cells), {row['rotation']} rotations"
+        label = (
+            f"{row['mesh']} ({row['cells']} cells), {row['rotation']} rotations, "
+            f"rho_inf {row['rho_inf']:g}, reuse {row['reuse']}"
+        )
         if row["wall_grading"] != 1.0:
             label += f", grading {row['wall_grading']:g}"
         ax.plot(t, 1e3 * uy, lw=0.8, label=label)
