@@ -10,6 +10,9 @@
 # --set fluid.mesh_motion=sbr_stress the flag flutters on to 0.5 s at about 26.6 Hz,
 # tip -120..-136 / +122..+134 mm and peak voltage 37.4-40.2 V per period (within 5 %, not
 # yet a limit cycle by the 2 % test), at 18.7 outer correctors a step.
+# Low end, --set fluid.inlet_velocity=10.3 --set fluid.density=17.5: flutters (tip
+# 0.13 m by 0.7 s, tip rotation 0.94 rad), then the fluid diverges at t = 0.741 s with
+# the Laplacian mesh motion (it reached a 13.5 Hz limit cycle with the Euler scheme).
 beam: {elements: 116}
 circuit: {electrode: [0.12, 0.7], resistance: 5.0e4, coupling: two_way}
 loads: {pulse: {force: 2.0, start: 0.005, duration: 0.01}}
