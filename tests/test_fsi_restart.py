@@ -105,10 +105,12 @@ def test_a_run_from_before_a_new_scene_field_still_resumes(tmp_path):
     stored = json.loads((tmp_path / "run/scene.json").read_text())
     del stored["loads"]["gravity"], stored["fluid"]["wall_grading"]
     del stored["coupling"]["rotation"]  # runs before this field took nodal rotations
+    del stored["fluid"]["ddt"]  # ... and the Euler scheme
     (tmp_path / "run/scene.json").write_text(json.dumps(stored))
     longer = {**SCENE, "time": {"end": 0.008, "rho_inf": 0.8}}
     with pytest.raises(ValueError, match="another scene"):
         run_fsi(parse_scene(longer), tmp_path / "run", progress=False)
     longer["coupling"] = {**SCENE["coupling"], "rotation": "node"}
+    longer["fluid"] = {**SCENE["fluid"], "ddt": "Euler"}
     resumed = run_fsi(parse_scene(longer), tmp_path / "run", progress=False)
     assert resumed["resumed_from"] == pytest.approx(0.005)

@@ -35,7 +35,7 @@ from .interface import InterfaceMap
 from .lco import lco_summary
 from .restart import CHECKPOINTS, CheckpointWriter, latest_restart
 
-__all__ = ["accelerator_for", "run_fsi"]
+__all__ = ["accelerator_for", "run_fsi", "stored_scene"]
 
 
 def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
@@ -57,16 +57,17 @@ def _without_end(dump: dict) -> dict:
 
 #: Fields added with a default that differs from what runs did before them: a stored
 #: scene without the field ran with this value.
-_BEFORE_FIELD = {("coupling", "rotation"): "node"}
+_BEFORE_FIELD = {("coupling", "rotation"): "node", ("fluid", "ddt"): "Euler"}
 
 
-def _stored_scene(path: Path) -> dict | None:
-    """The scene a run was started with, with the defaults of today's scene model (a field
-    added since then takes its default, so the run stays resumable, unless the run did
-    otherwise before the field existed: ``_BEFORE_FIELD``); None when absent or no longer
-    valid."""
+def stored_scene(path: str | Path) -> Scene | None:
+    """The scene a run was started with (its ``scene.json``), read through today's scene
+    model: a field added since takes its default, so the run stays resumable, unless runs
+    did otherwise before the field existed (``_BEFORE_FIELD``). None when absent or no
+    longer valid."""
     from peh_scene import SceneError, parse_scene
 
+    path = Path(path)
     if not path.exists():
         return None
     try:
@@ -74,7 +75,7 @@ def _stored_scene(path: Path) -> dict | None:
         for (section, key), value in _BEFORE_FIELD.items():
             if isinstance(stored.get(section), dict):
                 stored[section].setdefault(key, value)
-        return parse_scene(stored).model_dump(mode="json")
+        return parse_scene(stored)
     except (SceneError, ValueError):
         return None
 
@@ -92,8 +93,8 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     case_dir = out_dir / "fluid"
     now = scene.model_dump(mode="json")
     if case_dir.exists() and not overwrite:
-        before = _stored_scene(scene_file)
-        if before is None or _without_end(before) != _without_end(now):
+        before = stored_scene(scene_file)
+        if before is None or _without_end(before.model_dump(mode="json")) != _without_end(now):
             raise ValueError(
                 f"{out_dir}: holds a run of another scene (or an incomplete one); "
                 "use --overwrite to start again (only time.end may change to extend a run)"
