@@ -33,10 +33,10 @@ import time
 from pathlib import Path
 
 from beam_solver.coupling.driver import WALL_PARTS, read_step_records
+from beam_solver.coupling.run_fsi import stored_scene
 from beam_solver.output import write_json
 from openfoam_cases import build_case
 from openfoam_cases.prescribed import RecordedMotion, run_prescribed
-from peh_scene import parse_scene
 
 
 def coupled_figures(run_dir: Path, end: float) -> dict:
@@ -68,7 +68,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{run_dir}: no {name}; is it a finished fsi run?", file=sys.stderr)
             return 2
     coupled = coupled_figures(run_dir, args.end)
-    scene = parse_scene(json.loads((run_dir / "scene.json").read_text()))
+    scene = stored_scene(run_dir / "scene.json")
+    if scene is None:
+        print(f"{run_dir}/scene.json: not a scene this version can read", file=sys.stderr)
+        return 2
     motion = RecordedMotion.from_npz(run_dir / "beam.npz")
     end = coupled["end_time_s"]
     with tempfile.TemporaryDirectory(prefix="prescribed-") as tmp:

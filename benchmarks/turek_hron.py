@@ -26,6 +26,7 @@ import numpy as np
 
 from beam_solver.coupling.driver import WALL_PARTS, read_step_records
 from beam_solver.coupling.lco import lco_summary
+from beam_solver.coupling.run_fsi import stored_scene
 from beam_solver.output import write_json, write_text
 
 #: Turek & Hron (2006), Table 12 (FSI2) and 13 (FSI3) finest level: u_y of point A
@@ -39,26 +40,27 @@ PUBLISHED = {
 def run_figures(run_dir: Path, benchmark: str) -> dict:
     """One run's limit cycle and cost against the published values."""
     summary = json.loads((run_dir / "summary.json").read_text())
-    scene = json.loads((run_dir / "scene.json").read_text())
+    scene = stored_scene(run_dir / "scene.json")
+    if scene is None:
+        raise SystemExit(f"{run_dir}/scene.json: not a scene this version can read")
     rows = read_step_records(run_dir / "coupling.csv")
     iterations = np.array([r.iterations for r in rows])
     correctors = np.array([r.correctors for r in rows])
-    reuse = int(scene["coupling"]["reuse"])
+    reuse = scene.coupling.reuse
     t, uy = tip_history(run_dir)
     lco = lco_summary(t, uy)  # from the record, whatever version wrote the summary
     ref = PUBLISHED[benchmark]
     out = {
         "run": str(run_dir),
-        "mesh": scene["fluid"]["mesh"],
-        "wall_grading": scene["fluid"].get("wall_grading", 1.0),
-        "ddt": scene["fluid"].get("ddt", "Euler"),
+        "mesh": scene.fluid.mesh,
+        "wall_grading": scene.fluid.wall_grading,
+        "ddt": scene.fluid.ddt,
         "cells": summary["cells"],
-        "dt_s": scene["fluid"]["dt"],
-        "rho_inf": scene["time"]["rho_inf"],
+        "dt_s": scene.fluid.dt,
+        "rho_inf": scene.time.rho_inf,
         "reuse": reuse,
-        # runs from before the field took nodal rotations
-        "rotation": scene["coupling"].get("rotation", "node"),
-        "end_s": scene["time"]["end"],
+        "rotation": scene.coupling.rotation,
+        "end_s": scene.time.end,
         # from the per-step table, so a resumed run counts all its steps (not start-up)
         "wall_s": float(sum(getattr(r, k) for r in rows for k in WALL_PARTS)),
         "fluid_s": summary["coupling"]["seconds_fluid"],
