@@ -114,6 +114,8 @@ def _written_times(path: Path) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from peh_scene import add_scene_arguments
+
     parser = argparse.ArgumentParser(
         prog="python -m openfoam_cases",
         description="Build and run pimpleFoam cases coupled to the beam through files.",
@@ -121,8 +123,6 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build", help="write a pimpleFoam case from a scene")
-    from peh_scene import add_scene_arguments
-
     add_scene_arguments(b, "scene YAML file with a fluid: section")
     b.add_argument("--out", required=True, help="case directory to create")
     b.add_argument("--end-time", type=float, default=None, help="s (default: scene time.end)")

@@ -98,7 +98,7 @@ def apply_overrides(data: Any, overrides: Sequence[str], source: str = "<scene>"
             continue
         node = data
         for depth, key in enumerate(keys[:-1]):
-            child = node.get(key) if isinstance(node, dict) else None
+            child = node.get(key)
             if child is None:
                 child = node[key] = {}
             if not isinstance(child, dict):
@@ -125,9 +125,7 @@ def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise SceneError(str(path), [f"not valid YAML: {exc}"]) from None
-    if overrides:
-        if data is not None and not isinstance(data, dict):
-            return parse_scene(data, str(path))  # reports the top level
+    if overrides and (data is None or isinstance(data, dict)):  # else parse_scene says why
         data = apply_overrides(data, overrides, str(path))
     return parse_scene(data, str(path))
 
