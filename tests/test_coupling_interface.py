@@ -5,6 +5,7 @@ import pytest
 
 from beam_solver import BeamModel
 from beam_solver.coupling import InterfaceMap
+from beam_solver.record import Recorder
 from beam_solver.static import solve_static
 
 
@@ -63,8 +64,6 @@ def test_distributed_couple_bends_the_beam_smoothly(model, rotation, bound):
 
 
 def test_short_wave_rotation_sees_a_zig_zag_not_a_smooth_bend(model):
-    from beam_solver.record import Recorder
-
     rec = Recorder(model, 11)
     h = model.length / (model.n_nodes - 1)
     d = np.zeros(model.n_dofs)

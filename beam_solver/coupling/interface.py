@@ -64,11 +64,10 @@ class InterfaceMap:
         self.model = model
         self.s = s_points
         self.n = s_points.size
-        self.Su, self.Sw, self.Spsi = model.sampler(s_points)
-        if rotation == "zone":
-            self.Spsi = _zone_means(model, s_points)
-        elif rotation != "node":
+        if rotation not in ("zone", "node"):
             raise ValueError(f"rotation: expected 'zone' or 'node', got {rotation!r}")
+        self.Su, self.Sw, at_points = model.sampler(s_points)
+        self.Spsi = _zone_means(model, s_points) if rotation == "zone" else at_points
         self.scale = model.length / (self.n - 1)
         self.rest = model.elements.X[0] + s_points[:, None] * model.axis[None, :]
 
