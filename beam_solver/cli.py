@@ -43,6 +43,14 @@ def _parser() -> argparse.ArgumentParser:
     fsi.add_argument("--out", required=True, help="run directory (created)")
     fsi.add_argument("--overwrite", action="store_true", help="replace an existing fluid case")
     fsi.add_argument("--quiet", action="store_true", help="no progress bar")
+    fsi.add_argument(
+        "--warm-start",
+        metavar="RUN_DIR",
+        default=None,
+        help="start from the last checkpoint of the coupled run in RUN_DIR (same scene but "
+        "for circuit and time; the circuit starts uncharged), e.g. a new electrode on an "
+        "established limit cycle; ignored when DIR already holds this run (it resumes)",
+    )
     modes = sub.add_parser(
         "modes",
         help="print natural frequencies about the undeformed state as JSON",
@@ -72,7 +80,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "fsi":
             from .coupling.run_fsi import run_fsi
 
-            summary = run_fsi(scene, args.out, progress=not args.quiet, overwrite=args.overwrite)
+            summary = run_fsi(
+                scene,
+                args.out,
+                progress=not args.quiet,
+                overwrite=args.overwrite,
+                warm_start=args.warm_start,
+            )
             print(json.dumps(summary["coupling"]))
             return 0
         from .run import run_scene, save_result

@@ -96,23 +96,66 @@ class DynamicBeam:
             self._tw = 1.0 if el.two_way else 0.0
 
     # ------------------------------------------------------------ life cycle
-    def start(self, t0: float, d0: np.ndarray, v0: np.ndarray, g0: np.ndarray) -> BeamState:
-        """Set the initial state; the acceleration follows from equilibrium at t0."""
+    def start(
+        self,
+        t0: float,
+        d0: np.ndarray,
+        v0: np.ndarray,
+        g0: np.ndarray,
+        phi0: float = 0.0,
+        released: np.ndarray | None = None,
+    ) -> BeamState:
+        """Set the initial state; the acceleration follows from equilibrium at t0.
+
+        ``phi0`` is the initial voltage (0: the circuit starts uncharged). A state taken
+        from another run (a warm start) may gain the piezoelectric moment theta phi0 of
+        this electrode and lose ``released`` (the load that no longer acts, e.g. the
+        moment of the source's electrode): their difference is balanced statically first
+        (d0 += K^-1 (gained - released)). Left out of balance it would land on the rotary
+        inertia of the two electrode ends alone and excite shear-rotation modes of MHz.
+        """
         m = self.model
         d0 = np.array(d0, dtype=float)
         v0 = np.array(v0, dtype=float)
         d0[:3] = 0.0
         v0[:3] = 0.0
+        if self._circuit:
+            gained = self._tw * self._theta * phi0 * self._b
+        elif phi0 != 0.0:
+            raise ValueError("phi0: a beam without a circuit has no voltage")
+        else:
+            gained = np.zeros_like(d0)
+        change = gained - (0.0 if released is None else np.asarray(released, dtype=float))
+        if np.any(change[3:]):
+            # Newton on f(d) = f(d0) + change: a linear step leaves the axial strain of the
+            # bending it adds (EA w'^2 / 2, hundreds of newtons here)
+            f_start, k = m.internal(d0)
+            target = f_start + change
+            ref = max(_norm(change[3:]), _norm(target[3:]), 1e-30)
+            res = np.inf
+            for _ in range(self.max_iterations):
+                d0[3:] += solve_banded(k[:, 3:], (target - f_start)[3:])
+                f_start, k = m.internal(d0)
+                res, last = _norm((target - f_start)[3:]), res
+                if res <= self.tolerance * ref or res > 0.5 * last:  # done, or round-off
+                    break
+            if res > 1e-6 * ref:
+                raise NewtonError(
+                    f"start: the static balance of the electrode moment failed "
+                    f"(residual {res:.2e} N)"
+                )
         f0, _ = m.internal(d0, with_tangent=False)
-        rhs = g0 - f0 - m.C @ v0
+        rhs = g0 - f0 - m.C @ v0 + gained
         dphi0 = 0.0
         if self._circuit:
-            # C_p phi' = -phi/R - theta b.v with phi(0) = 0
-            dphi0 = -self._theta * float(self._b @ v0) / self._Cp
+            # C_p phi' = -phi/R - theta b.v
+            dphi0 = (-self._G * phi0 - self._theta * float(self._b @ v0)) / self._Cp
         a0 = np.zeros_like(d0)
         ab = m.M_banded[:, 3:]
         a0[3:] = solve_banded(ab, rhs[3:])
-        self.state = BeamState(t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, 0.0, dphi0, 0)
+        self.state = BeamState(
+            t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, float(phi0), dphi0, 0
+        )
         return self.state
 
     def checkpoint(self) -> BeamState:

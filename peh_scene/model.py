@@ -36,6 +36,7 @@ __all__ = [
     "Pulse",
     "Static",
     "Time",
+    "Settle",
     "Initial",
     "Output",
     "Newton",
@@ -159,6 +160,22 @@ class Static(Section):
     steps: PositiveInt = Field(default=20, description="load increments")
 
 
+class Settle(Section):
+    """End a dynamic run once it is on its limit cycle: so many whole periods of the tip
+    motion (and of the voltage, with a circuit) agree in peak and RMS; ``time.end`` is
+    then only a cap."""
+
+    periods: Annotated[int, Field(ge=2)] = Field(
+        default=4, description="steady whole periods that end the run"
+    )
+    rtol: Annotated[float, Field(gt=0.0, lt=0.5)] = Field(
+        default=0.02, description="largest period-to-period change of peak and RMS"
+    )
+    after: NonNegativeFloat = Field(
+        default=0.0, description="s; no test before this time (the start-up transient)"
+    )
+
+
 class Time(Section):
     dt: PositiveFloat | None = Field(
         default=None,
@@ -167,6 +184,10 @@ class Time(Section):
     end: PositiveFloat = Field(description="end time, s")
     rho_inf: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
         default=0.8, description="spectral radius at infinite frequency (generalized-alpha)"
+    )
+    settle: Settle | None = Field(
+        default=None,
+        description="coupled runs: stop once on the limit cycle (none: run to end)",
     )
 
     @model_validator(mode="after")

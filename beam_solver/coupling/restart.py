@@ -26,7 +26,14 @@ import numpy as np
 from ..dynamics import BeamState
 from ..output import write_npz
 
-__all__ = ["Checkpoint", "CheckpointWriter", "latest_restart", "is_write_time"]
+__all__ = [
+    "Checkpoint",
+    "CheckpointWriter",
+    "latest_restart",
+    "last_checkpoint",
+    "prune_checkpoints",
+    "is_write_time",
+]
 
 CHECKPOINTS = "checkpoints"
 
@@ -63,6 +70,9 @@ class CheckpointWriter:
     def maybe_write(self, state: BeamState, accelerator, recorder, driver) -> Path | None:
         if not is_write_time(state.t, self.interval, self.dt):
             return None
+        return self.write(state, accelerator, recorder, driver)
+
+    def write(self, state: BeamState, accelerator, recorder, driver) -> Path:
         arrays = {f"beam_{k}": v for k, v in state.arrays().items()}
         arrays.update({f"acc_{k}": np.asarray(v) for k, v in accelerator.state().items()})
         arrays.update({f"rec_{k}": v for k, v in recorder.state().items()})
@@ -89,12 +99,8 @@ def _fluid_times(case: Path) -> dict[float, Path]:
     return {t: d for t, d in time_directories(case) if t > 0}
 
 
-def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
-    """The latest common restart point of ``run_dir``, after removing what follows it.
-
-    Returns None (and removes every checkpoint and fluid time after 0) when there is
-    no common point: the run then starts from the beginning.
-    """
+def _restart_points(run_dir: Path, dt: float):
+    """(common time or None, beam checkpoints by time, fluid time directories by time)."""
     run_dir = Path(run_dir)
     case = run_dir / "fluid"
     ck_dir = run_dir / CHECKPOINTS
@@ -108,7 +114,42 @@ def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
     fluid = _fluid_times(case) if case.is_dir() else {}
     tol = 1e-2 * dt
     common = [t for t in checkpoints if any(abs(t - tf) <= tol for tf in fluid)]
-    chosen = max(common) if common else None
+    return (max(common) if common else None), checkpoints, fluid
+
+
+def last_checkpoint(run_dir: Path, dt: float) -> tuple[Checkpoint, Path] | None:
+    """The latest common restart point of a run and its fluid time directory, read
+    without changing the run (the source of a warm start)."""
+    chosen, checkpoints, fluid = _restart_points(run_dir, dt)
+    if chosen is None:
+        return None
+    tol = 1e-2 * dt
+    time_dir = next(d for t, d in fluid.items() if abs(t - chosen) <= tol)
+    return _read(checkpoints[chosen]), time_dir
+
+
+def prune_checkpoints(run_dir: Path, keep: int) -> None:
+    """Remove all but the latest ``keep`` beam checkpoints (each holds the whole recorded
+    history, so a long run would otherwise keep hundreds of megabytes)."""
+    ck_dir = Path(run_dir) / CHECKPOINTS
+    found = []
+    for p in ck_dir.glob("*.npz"):
+        try:
+            found.append((float(p.stem), p))
+        except ValueError:
+            continue
+    for _, p in sorted(found)[:-keep]:
+        p.unlink(missing_ok=True)
+
+
+def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
+    """The latest common restart point of ``run_dir``, after removing what follows it.
+
+    Returns None (and removes every checkpoint and fluid time after 0) when there is
+    no common point: the run then starts from the beginning.
+    """
+    chosen, checkpoints, fluid = _restart_points(run_dir, dt)
+    tol = 1e-2 * dt
     for t, p in checkpoints.items():
         if chosen is None or t > chosen + tol:
             p.unlink()

@@ -33,7 +33,7 @@ from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver
 from .interface import InterfaceMap
 from .lco import lco_summary
-from .restart import CHECKPOINTS, CheckpointWriter, latest_restart
+from .restart import CHECKPOINTS, CheckpointWriter, latest_restart, prune_checkpoints
 
 __all__ = ["accelerator_for", "run_fsi", "stored_scene"]
 
@@ -50,9 +50,18 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
     return ConstantRelaxation(c.omega, **tol)
 
 
+#: time fields that may change between a run and its resumption (extending it)
+_RESUMABLE_TIME = ("end", "settle")
+
+
 def _without_end(dump: dict) -> dict:
-    """A scene dump without time.end: extending a run is resuming it."""
-    return {**dump, "time": {k: v for k, v in (dump.get("time") or {}).items() if k != "end"}}
+    """A scene dump without time.end and time.settle: extending a run is resuming it."""
+    time_ = {k: v for k, v in (dump.get("time") or {}).items() if k not in _RESUMABLE_TIME}
+    return {**dump, "time": time_}
+
+
+#: sections that must be those of a warm start's source run (the fluid case is reused)
+_WARM_SAME = ("beam", "fluid", "coupling", "output", "newton")
 
 
 #: Fields added with a default that differs from what runs did before them: a stored
@@ -114,9 +123,125 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
             return FluidCase(case_dir), checkpoint
         overwrite = True  # nothing to resume: start again
     shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+    (out_dir / WARM_START).unlink(missing_ok=True)
     case = build_case(scene, case_dir, end_time=scene.time.end, overwrite=overwrite, progress=say)
     write_json(scene_file, now)
     return case, None
+
+
+def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
+    """A new run that starts from the last checkpoint of the run in ``source``: its fluid
+    case at that time, its beam state. Everything but the circuit and the time section
+    must be the source's scene. Returns (case, checkpoint, the source's scene)."""
+    from openfoam_cases import FluidCase
+
+    from .restart import last_checkpoint
+
+    source = Path(source)
+    before = stored_scene(source / "scene.json")
+    if before is None:
+        raise ValueError(f"warm start: {source} holds no coupled run (no valid scene.json)")
+    now, was = scene.model_dump(mode="json"), before.model_dump(mode="json")
+    differ = [k for k in _WARM_SAME if now.get(k) != was.get(k)]
+    if differ:
+        raise ValueError(
+            f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
+            "only circuit and time may change"
+        )
+    found = last_checkpoint(source, scene.fluid.dt)
+    if found is None:
+        raise ValueError(f"warm start: {source} has no checkpoint with its fluid time yet")
+    checkpoint, time_dir = found
+    if not checkpoint.time < scene.time.end:
+        raise ValueError(
+            f"time.end: {scene.time.end} s is not after the warm start's {checkpoint.time:g} s"
+        )
+    src_case = source / "fluid"
+    case_dir = out_dir / "fluid"
+    keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
+
+    def ignore(folder, names):
+        if Path(folder) != src_case:
+            return []
+        return [n for n in names if n not in keep and not n.endswith(".json")]
+
+    shutil.rmtree(case_dir, ignore_errors=True)
+    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+    tmp = out_dir / "fluid.partial"
+    shutil.rmtree(tmp, ignore_errors=True)
+    shutil.copytree(src_case, tmp, ignore=ignore)
+    tmp.rename(case_dir)
+    from foamlib import FoamFile
+
+    with FoamFile(case_dir / "system/controlDict") as f:
+        f["startFrom"] = "latestTime"
+    write_json(out_dir / "scene.json", now)
+    write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
+    if say:
+        say(f"warm start from {source} at t = {checkpoint.time:g} s")
+    return FluidCase(case_dir), checkpoint, before
+
+
+#: where a warm-started run records its source (it outlives resumptions)
+WARM_START = "warm_start.json"
+
+
+def _source_moment(source: Scene, state) -> np.ndarray | None:
+    """The piezoelectric moment of the source run's electrode at its checkpoint (it no
+    longer acts in the warm-started run); None when the source ran one-way."""
+    src = BeamModel(source)
+    el = src.electrode
+    if el is None or not el.two_way:
+        return None
+    return el.theta * state.phi * el.b
+
+
+def _warm_voltage(model: BeamModel, warm) -> float:
+    """The voltage the new electrode would carry at the warm start: the one-way circuit
+    run over the source's recorded motion. Starting uncharged instead leaves an offset
+    that decays only with R C_p (seconds here, against periods of tens of ms)."""
+    from acc.voltage import one_way_voltage
+
+    el = model.electrode
+    if el is None:
+        return 0.0
+    t, d = warm.recorder["t"], warm.recorder["d"]
+    if t.size == 0 or t[-1] < warm.beam.t:
+        t, d = np.append(t, warm.beam.t), np.vstack([d, warm.beam.d])
+    if t.size < 2:
+        return 0.0
+    return float(one_way_voltage(t, d @ el.b, el.theta, el.C_p, el.R)[-1])
+
+
+class _Settled(Exception):
+    """The run reached its limit cycle (time.settle): end it here."""
+
+
+def _on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -> bool:
+    """True when the tip motion (and the voltage) recorded after ``since`` hold
+    ``settle.periods`` steady whole periods."""
+    from acc.steady import NotLimitCycleError, steady_metrics
+
+    n = recorder.n
+    t = recorder.t[:n]
+    keep = t >= since
+    if keep.sum() < 16:
+        return False
+    tip = recorder.d[:n, -3:-1][keep] @ model.normal
+    signals = [tip] + ([recorder.phi[:n][keep]] if model.electrode is not None else [])
+    try:
+        m = steady_metrics(t[keep], tip, rtol=settle.rtol, min_periods=settle.periods)
+        if not m.steady[0]:
+            return False
+        for y in signals[1:]:
+            mv = steady_metrics(
+                t[keep], y, period=m.period, rtol=settle.rtol, min_periods=settle.periods
+            )
+            if not mv.steady[0]:
+                return False
+    except NotLimitCycleError:
+        return False
+    return True
 
 
 def _write_table(path: Path, table: list[dict]) -> None:
@@ -134,12 +259,17 @@ def run_fsi(
     progress: bool = True,
     overwrite: bool = False,
     stop_after: int | None = None,
+    warm_start: str | Path | None = None,
 ) -> dict:
     """Run the coupled scene into ``out_dir``; returns the summary.
 
     A run stopped at any point (killed, Ctrl-C, a failure) is resumed by the same
     call from its last checkpoint. ``stop_after`` ends the run after that many
     committed steps as if it had been killed (for tests of the restart).
+    ``warm_start`` (a run directory) starts a new run from that run's last checkpoint
+    (fluid and beam state; the circuit starts uncharged): another electrode or load on
+    an established limit cycle. With ``time.settle`` the run ends once on its limit
+    cycle (counted from the start or the warm start).
     """
     from openfoam_cases import FluidRun
 
@@ -148,7 +278,12 @@ def run_fsi(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     say = (lambda line: tqdm.write(line)) if progress else None
-    case, checkpoint = _prepare_case(scene, out_dir, overwrite, say)
+    warm = None
+    if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
+        case, warm, warm_scene = _warm_case(scene, out_dir, Path(warm_start), say)
+        checkpoint = None
+    else:
+        case, checkpoint = _prepare_case(scene, out_dir, overwrite, say)
 
     model = BeamModel(scene)
     beam = DynamicBeam(
@@ -158,7 +293,15 @@ def run_fsi(
     iface = InterfaceMap(model, np.asarray(case.s), scene.coupling.rotation)
     recorder = Recorder(model, scene.output.stations)
     accelerator = accelerator_for(scene, iface.n)
-    if checkpoint is None:
+    if warm is not None:
+        # the source's motion and fluid load, the new circuit uncharged
+        b = warm.beam
+        state = beam.start(
+            b.t, b.d, b.v, b.g, _warm_voltage(model, warm), _source_moment(warm_scene, b)
+        )
+        accelerator.restore(warm.accelerator)
+        recorder.add(state.t, state.d, state.phi)
+    elif checkpoint is None:
         d0 = np.zeros(model.n_dofs)
         if scene.initial is not None:
             d0 = initial_displacement(model, scene.initial)
@@ -183,11 +326,17 @@ def run_fsi(
     )
     every = scene.output.every
     writer = CheckpointWriter(out_dir, scene.fluid.write_interval, scene.fluid.dt)
+    settle = scene.time.settle
+    # a warm start's limit cycle is counted from where it started
+    since = max(settle.after, float(recorder.t[0])) if settle is not None else 0.0
 
     def on_commit(st):
         if st.step % every == 0:
             recorder.add(st.t, st.d, st.phi)
-        writer.maybe_write(st, accelerator, recorder, driver)
+        if writer.maybe_write(st, accelerator, recorder, driver) is not None:
+            prune_checkpoints(out_dir, keep=2)
+            if settle is not None and _on_limit_cycle(recorder, model, settle, since):
+                raise _Settled
         bar.update(st.t - bar.n)
         bar.set_postfix_str(f"step {st.step}", refresh=False)
         if stop_after is not None and st.step >= done + stop_after:
@@ -198,7 +347,7 @@ def run_fsi(
         case,
         end_time=scene.time.end,
         n_outer=scene.fluid.outer_correctors,
-        clean=checkpoint is None,
+        clean=checkpoint is None and warm is None,
     )
     driver = CouplingDriver(
         beam,
@@ -212,9 +361,16 @@ def run_fsi(
     )
     if checkpoint is not None:
         driver.restore(checkpoint.records, checkpoint.unconverged_steps)
+    if warm is not None:  # the starting point is this run's first restart point
+        writer.write(beam.checkpoint(), accelerator, recorder, driver)
+    settled = False
     try:
         fluid.start()
         driver.run()
+    except _Settled:
+        settled = True
+        if say:
+            say(f"on its limit cycle at t = {beam.checkpoint().t:.4g} s: stopping")
     finally:
         fluid.finish()
         bar.close()
@@ -227,6 +383,13 @@ def run_fsi(
         "analysis": "fsi",
         "seconds": wall,
         "resumed_from": checkpoint.time if checkpoint is not None else None,
+        "warm_start": (
+            json.loads((out_dir / WARM_START).read_text())
+            if (out_dir / WARM_START).exists()
+            else None
+        ),
+        "end_time": float(recorder.t[recorder.n - 1]),
+        "stopped": "limit cycle" if settled else "end time",
         "coupling": driver.summary(),
         "fluid_timings": fluid.timings.as_dict(),
         "cells": case.manifest.cells,
