@@ -44,6 +44,12 @@ def _parser() -> argparse.ArgumentParser:
     fsi.add_argument("--overwrite", action="store_true", help="replace an existing fluid case")
     fsi.add_argument("--quiet", action="store_true", help="no progress bar")
     fsi.add_argument(
+        "--restart-changed",
+        action="store_true",
+        help="start again when DIR holds a run of another scene (default: refuse); a run of "
+        "the same scene resumes from its last checkpoint either way",
+    )
+    fsi.add_argument(
         "--warm-start",
         metavar="RUN_DIR",
         default=None,
@@ -86,6 +92,7 @@ def main(argv: list[str] | None = None) -> int:
                 progress=not args.quiet,
                 overwrite=args.overwrite,
                 warm_start=args.warm_start,
+                restart_changed=args.restart_changed,
             )
             print(json.dumps(summary["coupling"]))
             return 0

@@ -89,10 +89,11 @@ def stored_scene(path: str | Path) -> Scene | None:
         return None
 
 
-def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
+def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_changed: bool = False):
     """The run's fluid case and restart point: resume a stopped run of the same scene.
 
-    Returns (case, checkpoint or None).
+    Returns (case, checkpoint or None). A run of another scene is refused, or with
+    ``restart_changed`` replaced.
     """
     from foamlib import FoamFile
 
@@ -103,7 +104,10 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say):
     now = scene.model_dump(mode="json")
     if case_dir.exists() and not overwrite:
         before = stored_scene(scene_file)
-        if before is None or _without_end(before.model_dump(mode="json")) != _without_end(now):
+        other = before is None or _without_end(before.model_dump(mode="json")) != _without_end(now)
+        if other and restart_changed:
+            return _prepare_case(scene, out_dir, True, say)
+        if other:
             raise ValueError(
                 f"{out_dir}: holds a run of another scene (or an incomplete one); "
                 "use --overwrite to start again (only time.end may change to extend a run)"
@@ -260,6 +264,7 @@ def run_fsi(
     overwrite: bool = False,
     stop_after: int | None = None,
     warm_start: str | Path | None = None,
+    restart_changed: bool = False,
 ) -> dict:
     """Run the coupled scene into ``out_dir``; returns the summary.
 
@@ -269,7 +274,8 @@ def run_fsi(
     ``warm_start`` (a run directory) starts a new run from that run's last checkpoint
     (fluid and beam state; the circuit starts uncharged): another electrode or load on
     an established limit cycle. With ``time.settle`` the run ends once on its limit
-    cycle (counted from the start or the warm start).
+    cycle (counted from the start or the warm start). ``restart_changed`` starts again
+    when ``out_dir`` holds a run of another scene (by default that is an error).
     """
     from openfoam_cases import FluidRun
 
@@ -279,11 +285,17 @@ def run_fsi(
     out_dir.mkdir(parents=True, exist_ok=True)
     say = (lambda line: tqdm.write(line)) if progress else None
     warm = None
+    if warm_start is not None and restart_changed and (out_dir / "fluid").exists():
+        before = stored_scene(out_dir / "scene.json")
+        same = before is not None and _without_end(before.model_dump(mode="json")) == _without_end(
+            scene.model_dump(mode="json")
+        )
+        overwrite = overwrite or not same
     if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
         case, warm, warm_scene = _warm_case(scene, out_dir, Path(warm_start), say)
         checkpoint = None
     else:
-        case, checkpoint = _prepare_case(scene, out_dir, overwrite, say)
+        case, checkpoint = _prepare_case(scene, out_dir, overwrite, say, restart_changed)
 
     model = BeamModel(scene)
     beam = DynamicBeam(
