@@ -44,6 +44,12 @@ def _parser() -> argparse.ArgumentParser:
     fsi.add_argument("--overwrite", action="store_true", help="replace an existing fluid case")
     fsi.add_argument("--quiet", action="store_true", help="no progress bar")
     fsi.add_argument(
+        "--allow-unsettled",
+        action="store_true",
+        help="with time.settle: exit 0 also when the run reached time.end before its limit "
+        "cycle (default: exit status 3, outputs kept)",
+    )
+    fsi.add_argument(
         "--restart-changed",
         action="store_true",
         help="start again when DIR holds a run of another scene (default: refuse); a run of "
@@ -95,6 +101,15 @@ def main(argv: list[str] | None = None) -> int:
                 restart_changed=args.restart_changed,
             )
             print(json.dumps(summary["coupling"]))
+            if scene.time.settle is not None and summary["stopped"] != "limit cycle":
+                lco = summary["lco"]
+                why = lco.get("reason", "") if not lco["reached"] else "not steady in the voltage"
+                msg = (
+                    f"{args.scene}: no limit cycle by time.end = {scene.time.end:g} s ({why}); "
+                    "raise time.end and run the same command again: it resumes"
+                )
+                print(msg, file=sys.stderr)
+                return 0 if args.allow_unsettled else 3
             return 0
         from .run import run_scene, save_result
 

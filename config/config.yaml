@@ -1,7 +1,31 @@
-# Default study. Until the fluid-structure study lands this is the structure-only
-# pipeline: a base-excited bimorph near its second mode (a strain node at
-# 0.2165 L makes full coverage a poor choice), ranked by the ACC.
+# Default study: the paper's flag (config/scenes/paper_flag.yaml) in 12 fluid conditions
+# (4 from the paper's figures, 8 filling its range 10 < v < 17 m/s, 17 < rho < 22 kg/m^3),
+# mu = 0.2 Pa s, R = 50 kOhm. One-way: every electrode range of the tip-fixed and the
+# fixed-length study is a circuit solve on the full-coverage psi (no coupled run per
+# range); the ACC choice and the best range of the conditions under `confirm` are re-run
+# two-way, warm-started from the limit cycle. config/paper.yaml runs every range two-way.
 results: results
-scenes:
-  base_excited_mode2: config/scenes/base_excited_mode2.yaml
-studies: [tip, length, free]
+name: flag
+scene: config/scenes/paper_flag.yaml
+set: {circuit.coupling: one_way, circuit.resistance: 5.0e4}
+accuracy: coarse
+accuracy_levels:
+  coarse: {fluid.mesh: coarse, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
+  medium: {fluid.mesh: medium, fluid.dt: 1.4e-4, coupling.tolerance: 1.0e-4}
+  fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
+conditions:
+  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5}
+  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3}
+  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7}
+  v15p0_r20p0: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
+  v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2}
+  v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5}
+  v12p8_r17p2: {fluid.inlet_velocity: 12.8, fluid.density: 17.2}
+  v13p4_r20p6: {fluid.inlet_velocity: 13.4, fluid.density: 20.6}
+  v14p2_r18p0: {fluid.inlet_velocity: 14.2, fluid.density: 18.0}
+  v15p6_r21p5: {fluid.inlet_velocity: 15.6, fluid.density: 21.5}
+  v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
+  v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
+studies: [tip, length]
+confirm: [v15p0_r20p0]
+warm_periods: 12

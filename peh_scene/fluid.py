@@ -113,7 +113,9 @@ class Fluid(_Section):
         "outer corrector, so PIMPLE's residuals stall: up to outer_correctors a step)",
     )
     viscous_traction: bool = Field(
-        default=False, description="add wall shear stress to the beam load (lagged one step)"
+        default=True,
+        description="add wall shear stress to the beam load (lagged one step); off: the "
+        "pressure load alone",
     )
 
     @model_validator(mode="after")

@@ -26,5 +26,8 @@ fluid:
   outer_tolerance: 1.0e-6
   write_interval: 0.01
 coupling: {method: iqn_ils, tolerance: 1.0e-4, reuse: 8, on_max_iterations: warn}
-time: {end: 0.6, rho_inf: 0.8}
+time:
+  end: 1.2   # a cap: the run ends on its limit cycle
+  rho_inf: 0.8
+  settle: {periods: 4, rtol: 0.02, after: 0.1}
 output: {stations: 581, every: 2}

@@ -1,25 +1,116 @@
-# The only place that turns the configuration into paths.
+# The only place that turns the configuration into scenes, modes and paths.
+import json
+import re
 from pathlib import Path
 
 from snakemake.utils import validate
 
 validate(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
 
+from peh_scene import SceneError, load_scene  # noqa: E402
+
 RESULTS = config["results"]
-SCENES = config["scenes"]
+NAME = config["name"]
 STUDIES = config["studies"]
+CONDITIONS = config["conditions"]
+STUDY_DIR = f"{RESULTS}/{NAME}"
+COND_DIR = f"{STUDY_DIR}/{{condition}}"
 
 
-wildcard_constraints:
-    scene="|".join(SCENES),
-    study="|".join(STUDIES),
-
-
-def scene_file(wildcards):
-    """Scene YAML of a scene name, relative paths taken from the workflow's folder."""
-    path = Path(SCENES[wildcards.scene])
+def _in_workflow(path):
+    path = Path(path)
     return str(path if path.is_absolute() else Path(workflow.basedir) / path)
+
+
+BASE_SCENE = _in_workflow(config["scene"])
+if config["accuracy"] not in config["accuracy_levels"]:
+    raise ValueError(
+        f"config: accuracy: '{config['accuracy']}' is not one of the accuracy_levels "
+        f"({', '.join(config['accuracy_levels'])})"
+    )
+for _c in config.get("confirm", []):
+    if _c not in CONDITIONS:
+        raise ValueError(f"config: confirm: '{_c}' is not a condition ({', '.join(CONDITIONS)})")
+
+
+def overrides(condition):
+    """The --set overrides of a condition: study-wide, accuracy level, the condition's."""
+    merged = {
+        **config.get("set", {}),
+        **config["accuracy_levels"][config["accuracy"]],
+        **CONDITIONS[condition],
+    }
+    return [f"{k}={json.dumps(v)}" for k, v in merged.items()]
+
+
+def set_args(condition):
+    return " ".join(f"--set '{o}'" for o in overrides(condition))
+
+
+def _scene(condition):
+    try:
+        return load_scene(BASE_SCENE, overrides(condition))
+    except SceneError as exc:
+        raise ValueError(f"config: conditions: {condition}: {exc}") from None
+
+
+SCENES = {c: _scene(c) for c in CONDITIONS}
+
+
+def coupled(condition):
+    """The scene has a fluid: its full-coverage run is a coupled one."""
+    return SCENES[condition].fluid is not None
+
+
+def two_way(condition):
+    c = SCENES[condition].circuit
+    return c is not None and c.coupling == "two_way"
+
+
+def range_names(condition, study):
+    """Electrode ranges run one by one (two-way coupled runs warm-started from the
+    condition's limit cycle): every range of a two-way scene, the ACC choice and the best
+    one-way range of a confirmed one-way scene, none otherwise."""
+    if not coupled(condition):
+        return []
+    if two_way(condition):
+        fixed = {
+            "tip": [f"c{round(c):03d}" for c in config["coverages"]],
+            "length": [f"m{round(1000 * x):03d}" for x in config["x_mid"]],
+            "free": [],
+        }[study]
+        return fixed + ["acc", "best"]
+    if condition in config.get("confirm", []):
+        return ["acc", "best"]
+    return []
+
+
+def record_dir(wildcards):
+    """Folder of a condition's full-coverage run: fsi/ (coupled) or beam/ (structure)."""
+    kind = "fsi" if coupled(wildcards.condition) else "beam"
+    return f"{STUDY_DIR}/{wildcards.condition}/{kind}"
+
+
+def record(wildcards):
+    return f"{record_dir(wildcards)}/beam.npz"
+
+
+def run_summary(wildcards):
+    return f"{record_dir(wildcards)}/summary.json"
+
+
+def range_summaries(wildcards):
+    return [
+        f"{STUDY_DIR}/{wildcards.condition}/ranges/{wildcards.study}/{r}/summary.json"
+        for r in range_names(wildcards.condition, wildcards.study)
+    ]
 
 
 def final_targets():
     return [f"{RESULTS}/report.md"]
+
+
+wildcard_constraints:
+    condition="|".join(re.escape(c) for c in CONDITIONS),
+    study="|".join(STUDIES),
+    range="[a-z0-9]+",

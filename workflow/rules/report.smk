@@ -1,13 +1,100 @@
-# One page that gathers the chosen ranges and the run summaries.
+# Pictures per condition, one summary per study over all conditions, and the report
+# (results/report.md; `snakemake --report results/report.html` for Snakemake's own).
+
+
+rule figures:
+    input:
+        summary=run_summary,
+        npz=record,
+    output:
+        psi=report(
+            f"{COND_DIR}/figures/psi.png",
+            caption="../report/psi.rst",
+            category="Limit cycle",
+            subcategory="{condition}",
+            labels={"condition": "{condition}", "figure": "psi and curvature"},
+        ),
+        snapshots=report(
+            f"{COND_DIR}/figures/snapshots.png",
+            caption="../report/snapshots.rst",
+            category="Limit cycle",
+            subcategory="{condition}",
+            labels={"condition": "{condition}", "figure": "flag snapshots"},
+        ),
+        flow=report(
+            f"{COND_DIR}/figures/flow.png",
+            caption="../report/flow.rst",
+            category="Limit cycle",
+            subcategory="{condition}",
+            labels={"condition": "{condition}", "figure": "flow"},
+        ),
+    log:
+        f"logs/{NAME}/{{condition}}/figures.log",
+    script:
+        "../scripts/figures.py"
+
+
+def _two_way_tables(wildcards):
+    return [
+        f"{STUDY_DIR}/{c}/acc/{wildcards.study}/two_way_{wildcards.study}.csv"
+        for c in CONDITIONS
+        if range_names(c, wildcards.study)
+    ]
+
+
+rule gather:
+    input:
+        choices=expand(f"{COND_DIR}/acc/{{{{study}}}}/choice_{{{{study}}}}.json", condition=CONDITIONS),
+        two_way=_two_way_tables,
+    output:
+        summary=report(
+            f"{STUDY_DIR}/summary_{{study}}.csv",
+            caption="../report/summary.rst",
+            category="Summary",
+            labels={"table": "summary {study}"},
+        ),
+    params:
+        conditions=list(CONDITIONS),
+        study_dir=STUDY_DIR,
+    log:
+        f"logs/{NAME}/gather_{{study}}.log",
+    script:
+        "../scripts/gather.py"
+
+
+rule robust:
+    input:
+        records=[f"{STUDY_DIR}/{c}/{'fsi' if coupled(c) else 'beam'}/beam.npz" for c in CONDITIONS],
+    output:
+        robust=report(
+            f"{STUDY_DIR}/robust.csv",
+            caption="../report/robust.rst",
+            category="Summary",
+            labels={"table": "one design for all conditions"},
+        ),
+    params:
+        conditions=list(CONDITIONS),
+        study_dir=STUDY_DIR,
+    log:
+        f"logs/{NAME}/robust.log",
+    script:
+        "../scripts/gather.py"
+
+
+REPORT_ARGS = (
+    f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} "
+    f"--conditions {' '.join(CONDITIONS)}"
+)
 
 
 rule report:
     input:
-        acc=expand(f"{RESULTS}/{{scene}}/acc/{{study}}", scene=SCENES, study=STUDIES),
-        beam=expand(f"{RESULTS}/{{scene}}/beam/summary.json", scene=SCENES),
+        summaries=expand(f"{STUDY_DIR}/summary_{{study}}.csv", study=STUDIES),
+        robust=f"{STUDY_DIR}/robust.csv",
+        figures=expand(f"{COND_DIR}/figures/psi.png", condition=CONDITIONS),
     output:
         f"{RESULTS}/report.md",
     log:
         "logs/report.log",
-    script:
-        "../scripts/report.py"
+    shell:
+        "python {workflow.basedir}/workflow/scripts/report_md.py {REPORT_ARGS} > {log} 2>&1"

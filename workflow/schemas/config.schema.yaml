@@ -1,26 +1,84 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
-description: Workflow configuration of peh-acc (the physics lives in the scene files).
+description: >-
+  Workflow configuration of peh-acc: one study, a base scene fanned out over fluid
+  conditions and electrode ranges. The physics lives in the scene files; every value
+  here is a scene override (KEY.PATH -> value, as `--set` takes it) or a study choice.
 type: object
 additionalProperties: false
+definitions:
+  overrides:
+    type: object
+    description: scene overrides, KEY.PATH -> value (as `--set KEY.PATH=VALUE`)
+    propertyNames:
+      pattern: "^[a-z_]+(\\.[A-Za-z0-9_]+)*$"
 properties:
   results:
     type: string
     description: folder of all results
     default: results
-  scenes:
+  name:
+    type: string
+    description: name of the study (results/<name>/...)
+    pattern: "^[A-Za-z0-9_-]+$"
+  scene:
+    type: string
+    description: base scene YAML (relative to the workflow folder)
+  set:
+    $ref: "#/definitions/overrides"
+    description: overrides applied to every condition
+    default: {}
+  accuracy:
+    type: string
+    description: name of the accuracy level (a key of accuracy_levels)
+  accuracy_levels:
     type: object
-    description: scene name -> scene YAML file (relative to the workflow folder)
+    description: accuracy level -> scene overrides (mesh, time step, tolerances)
     minProperties: 1
     additionalProperties:
-      type: string
+      $ref: "#/definitions/overrides"
+  conditions:
+    type: object
+    description: condition name -> scene overrides (inlet velocity, density, ...)
+    minProperties: 1
     propertyNames:
       pattern: "^[A-Za-z0-9_-]+$"
+    additionalProperties:
+      $ref: "#/definitions/overrides"
   studies:
     type: array
-    description: electrode studies run on every scene
+    description: electrode studies ranked on every condition
     minItems: 1
     uniqueItems: true
     items:
       type: string
       enum: [tip, length, free]
-required: [scenes, studies]
+  coverages:
+    type: array
+    description: tip study, percent of the beam length from the tip
+    items: {type: number, exclusiveMinimum: 0, maximum: 100}
+    default: [10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60, 65, 70, 75, 80, 85, 90, 95, 100]
+  x_mid:
+    type: array
+    description: length study, electrode centres, m
+    items: {type: number}
+    default: [0.17, 0.20, 0.22, 0.25, 0.27, 0.30, 0.32, 0.35, 0.37, 0.40, 0.42, 0.45, 0.47, 0.50, 0.52, 0.55, 0.57, 0.60, 0.62, 0.65]
+  electrode_length:
+    type: number
+    exclusiveMinimum: 0
+    description: length study, electrode length, m
+    default: 0.1
+  confirm:
+    type: array
+    description: >-
+      one-way scenes: conditions whose ACC-chosen and best one-way ranges are re-run
+      two-way (warm start from the condition's limit cycle); [] for none
+    items: {type: string}
+    default: []
+  warm_periods:
+    type: number
+    exclusiveMinimum: 0
+    description: >-
+      a warm-started range runs until its voltage settles (time.settle), at most this
+      many limit-cycle periods
+    default: 12
+required: [name, scene, accuracy, accuracy_levels, conditions, studies]

@@ -1,0 +1,31 @@
+# Electrode ranges run one by one: a two-way coupled run warm-started from the
+# condition's limit cycle with the new electrode, until its voltage settles again.
+# Which ranges (every range of a two-way scene, or the ACC and best one-way ranges of a
+# confirmed one-way scene) is range_names(); one-way ranges need no run at all: they are
+# circuit solves on the recorded psi, all of a study in the acc_rank job.
+
+
+rule warm_range:
+    input:
+        scene=f"{COND_DIR}/scene.json",
+        source=f"{COND_DIR}/fsi/summary.json",
+        choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
+    output:
+        summary=f"{COND_DIR}/ranges/{{study}}/{{range}}/summary.json",
+    params:
+        source_dir=f"{COND_DIR}/fsi",
+        coverages=config["coverages"],
+        x_mid=config["x_mid"],
+        length=config["electrode_length"],
+        warm_periods=config["warm_periods"],
+    log:
+        f"logs/{NAME}/{{condition}}/range_{{study}}_{{range}}.log",
+    benchmark:
+        f"{COND_DIR}/benchmarks/range_{{study}}_{{range}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        disk_mb=1000,
+        runtime=30,
+    script:
+        "../scripts/warm_range.py"

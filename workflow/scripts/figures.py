@@ -1,0 +1,102 @@
+"""Pictures of one condition's full-coverage run: psi(x, t) and curvature over one
+limit-cycle period, flag snapshots, and the flow (vorticity) at the last written time.
+
+Usage: python figures.py RUN_DIR OUT_DIR   (RUN_DIR holds beam.npz and summary.json)
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def last_period(t, summary):
+    """Indices of the last whole limit-cycle period (the last 20 % when there is none)."""
+    lco = summary.get("lco", {})
+    T = 1.0 / lco["frequency_hz"] if lco.get("reached") else 0.2 * (t[-1] - t[0])
+    return np.nonzero(t >= t[-1] - T)[0], T
+
+
+def psi_figure(rec, summary, path):
+    t, x, psi = rec["t"], rec["axial"], rec["psi"]
+    k, T = last_period(t, summary)
+    kappa = np.gradient(psi, x, axis=1)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True, constrained_layout=True)
+    for ax, field, label in ((axes[0], psi, "psi (rad)"), (axes[1], kappa, "curvature (1/m)")):
+        lim = np.abs(field[k]).max() or 1.0
+        im = ax.pcolormesh(x, (t[k] - t[k[0]]) / T, field[k], cmap="RdBu_r", vmin=-lim,
+                           vmax=lim, shading="auto")  # fmt: skip
+        ax.set_xlabel("x (m)")
+        fig.colorbar(im, ax=ax, label=label)
+    axes[0].set_ylabel("t / T over the last period")
+    fig.suptitle(f"rotation and curvature over one period (T = {1000 * T:.1f} ms)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def snapshots_figure(rec, summary, path):
+    t = rec["t"]
+    k, T = last_period(t, summary)
+    fig, ax = plt.subplots(figsize=(8, 3.6), constrained_layout=True)
+    colours = plt.cm.viridis(np.linspace(0, 1, 9))
+    for c, i in zip(colours, np.linspace(k[0], k[-1], 9).astype(int)):
+        ax.plot(rec["x"][i], rec["z"][i], color=c, lw=1.5, label=f"{(t[i] - t[k[0]]) / T:.2f} T")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+    ax.legend(ncol=3, fontsize=7, loc="upper left")
+    ax.set_title("flag shape over the last period")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def flow_figure(case_dir, path):
+    """Vorticity of the last written time, off-screen with pyvista."""
+    import pyvista as pv
+
+    pv.OFF_SCREEN = True
+    (case_dir / "case.foam").touch()
+    reader = pv.POpenFOAMReader(str(case_dir / "case.foam"))
+    reader.set_active_time_value(reader.time_values[-1])
+    mesh = reader.read()["internalMesh"]
+    mesh = mesh.compute_derivative(scalars="U", vorticity=True)
+    mesh["vorticity_z"] = mesh["vorticity"][:, 2]
+    lim = float(np.percentile(np.abs(mesh["vorticity_z"]), 98)) or 1.0
+    p = pv.Plotter(off_screen=True, window_size=(1400, 420))
+    p.add_mesh(mesh, scalars="vorticity_z", cmap="RdBu_r", clim=(-lim, lim),
+               scalar_bar_args={"title": "vorticity (1/s)"})  # fmt: skip
+    p.view_xy()
+    p.camera.zoom(1.6)
+    p.add_text(f"t = {reader.time_values[-1]:.3f} s", font_size=10)
+    p.screenshot(str(path))
+    p.close()
+
+
+def main(run_dir, out_dir):
+    run_dir, out_dir = Path(run_dir), Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    summary = json.loads((run_dir / "summary.json").read_text())
+    with np.load(run_dir / "beam.npz") as data:
+        rec = {k: data[k] for k in data.files}
+    psi_figure(rec, summary, out_dir / "psi.png")
+    snapshots_figure(rec, summary, out_dir / "snapshots.png")
+    if (run_dir / "fluid").is_dir():
+        flow_figure(run_dir / "fluid", out_dir / "flow.png")
+    else:  # a structure-only scene has no flow: say so in the picture's place
+        fig = plt.figure(figsize=(6, 1))
+        fig.text(0.5, 0.5, "structure-only scene: no flow", ha="center", va="center")
+        fig.savefig(out_dir / "flow.png", dpi=80)
+        plt.close(fig)
+
+
+if __name__ == "__main__":
+    if "snakemake" in globals():
+        sm = snakemake  # noqa: F821
+        main(Path(sm.input.summary).parent, Path(sm.output.psi).parent)
+    else:
+        main(*sys.argv[1:3])

@@ -1,0 +1,131 @@
+"""One study over all conditions: the summary table (one row a condition) and the robust
+design (one range and load that serve every condition), as CSV.
+
+Glue: the numbers come from the conditions' runs, rankings and the acc package.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from acc import load_record
+from acc.optimum import optimal_resistance
+from acc.steady import NotLimitCycleError, steady_metrics
+from acc.voltage import voltages
+
+
+def _row(kind, table):
+    rows = [r for r in table if r["kind"] == kind]
+    return max(rows, key=lambda r: float(r["peak_voltage_V"])) if rows else None
+
+
+def summary_rows(conditions, study, study_dir):
+    out = []
+    for cond in conditions:
+        d = Path(study_dir) / cond
+        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
+        s = json.loads((run / "summary.json").read_text())
+        ch = json.loads((d / f"acc/{study}/choice_{study}.json").read_text())
+        with open(d / f"acc/{study}/ranking_{study}.csv", newline="") as f:
+            table = list(csv.DictReader(f))
+        exact = _row("exact-voltage", table)
+        lco = s.get("lco", {})
+        acc_, best = ch["chosen"], ch["best_by_voltage"]
+        row = {
+            "condition": cond,
+            "frequency_Hz": lco.get("frequency_hz"),
+            "tip_amplitude_m": lco.get("tip_amplitude_m"),
+            "acc_x1_m": acc_["x1_m"],
+            "acc_x2_m": acc_["x2_m"],
+            "acc_peak_V": acc_["peak_voltage_V"],
+            "best_x1_m": best["x1_m"],
+            "best_x2_m": best["x2_m"],
+            "best_peak_V": best["peak_voltage_V"],
+            "exact_x1_m": exact["x1_m"] if exact else None,
+            "exact_x2_m": exact["x2_m"] if exact else None,
+            "exact_peak_V": exact["peak_voltage_V"] if exact else None,
+            "acc_over_best": ch["acc_over_best_voltage"],
+        }
+        two_way = d / f"acc/{study}/two_way_{study}.csv"
+        if two_way.exists():
+            with open(two_way, newline="") as f:
+                tw = {r["range"]: r for r in csv.DictReader(f)}
+            for name in ("acc", "best"):
+                if name in tw:
+                    row[f"{name}_two_way_V"] = float(tw[name]["two_way_peak_V"])
+        try:
+            rec = load_record(run / "beam.npz", 0.0)
+            row["acc_optimal_R_Ohm"] = optimal_resistance(
+                rec.t, rec.x, rec.Q, acc_["x1_m"], acc_["x2_m"], rec.theta, rec.c
+            )
+        except (ValueError, NotLimitCycleError) as exc:
+            row["acc_optimal_R_Ohm"] = None
+            row["note"] = str(exc)[:120]
+        out.append(row)
+    return out
+
+
+def robust_design(conditions, study_dir, stations=30, loads=np.logspace(1, 8, 29)):
+    """The range and load with the largest worst-case (and mean) one-way power over all
+    conditions, among all pairs of ``stations`` equally spaced stations; and what each
+    condition loses against its own best on the same grid."""
+    records = {}
+    for cond in conditions:
+        d = Path(study_dir) / cond
+        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
+        records[cond] = load_record(run / "beam.npz", 0.0)
+    x = next(iter(records.values())).x
+    grid = np.linspace(x[0], x[-1], stations)
+    i, j = np.triu_indices(stations, k=1)
+    pairs = np.column_stack([grid[i], grid[j]])
+    nr, nl = len(pairs), len(loads)
+    ranges = np.repeat(pairs, nl, axis=0)
+    R = np.tile(loads, nr)
+    power = np.full((len(conditions), nr * nl), np.nan)
+    for k, (cond, rec) in enumerate(records.items()):
+        phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R)
+        try:
+            m = steady_metrics(rec.t, phi, R)
+            power[k] = np.where(m.steady, m.mean_power, np.nan)
+        except NotLimitCycleError:
+            continue
+    worst, mean = np.nanmin(power, axis=0), np.nanmean(power, axis=0)
+    own_best = np.nanmax(power, axis=1)
+    rows = []
+    for goal, score in (("worst_case", worst), ("mean", mean)):
+        b = int(np.nanargmax(score))
+        for k, cond in enumerate(conditions):
+            rows.append(
+                {
+                    "goal": goal,
+                    "x1_m": ranges[b, 0],
+                    "x2_m": ranges[b, 1],
+                    "R_Ohm": R[b],
+                    "condition": cond,
+                    "power_W": power[k, b],
+                    "own_best_W": own_best[k],
+                    "loss_percent": 100.0 * (1.0 - power[k, b] / own_best[k]),
+                }
+            )
+    return rows
+
+
+def write_csv(path, rows):
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+if __name__ == "__main__":
+    sm = snakemake  # noqa: F821 (the snakemake object)
+    conds = list(sm.params.conditions)
+    if "robust" in sm.output.keys():
+        write_csv(sm.output.robust, robust_design(conds, sm.params.study_dir))
+    else:
+        write_csv(sm.output.summary, summary_rows(conds, sm.wildcards.study, sm.params.study_dir))

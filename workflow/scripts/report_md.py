@@ -1,0 +1,162 @@
+"""The study's readable report, results/report.md: tables and figures, no JSON.
+
+Written from whatever the study has produced, so that a run with --keep-going that
+lost some conditions still reports the others and says why each missing one failed.
+
+Usage (the report rule, and the workflow's onerror handler):
+    python report_md.py --results R --name N --studies tip length --conditions A B ...
+"""
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+
+def fmt(v, spec=".4g"):
+    if v in (None, ""):
+        return "-"
+    try:
+        return format(float(v), spec)
+    except ValueError:
+        return str(v)
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return lines + [""]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def rng(a, b):
+    return f"[{fmt(a, '.3f')}, {fmt(b, '.3f')}]"
+
+
+def failure(logs, cond):
+    """Last lines of the failed job's log that say why."""
+    for name in ("fsi.log", "beam.log", "check_scene.log"):
+        log = logs / cond / name
+        if log.exists():
+            lines = [ln for ln in log.read_text().splitlines() if ln.strip()]
+            said = [ln for ln in lines if "rror" in ln or "diverge" in ln or "limit cycle" in ln]
+            return (said or lines or ["(empty log)"])[-1][:300]
+    return "not run"
+
+
+def cost_rows(study_dir, conditions):
+    rows = []
+    for cond in conditions:
+        d = study_dir / cond
+        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
+        if not (run / "summary.json").exists():
+            continue
+        s = json.loads((run / "summary.json").read_text())
+        bench = sorted((d / "benchmarks").glob("*.tsv")) if (d / "benchmarks").is_dir() else []
+        jobs = {b.stem: float(read_csv_tsv(b)[0]["s"]) for b in bench}
+        c = s.get("coupling", {})
+        parts = [c.get(k, 0.0) for k in ("seconds_fluid", "seconds_beam", "seconds_exchange")]
+        total = sum(parts) or 1.0
+        rows.append(
+            [
+                cond,
+                fmt(jobs.get("fsi", jobs.get("beam")), ".0f"),
+                fmt(sum(v for k, v in jobs.items() if k.startswith("range_")), ".0f"),
+                fmt(s.get("end_time"), ".3f"),
+                fmt(s.get("lco", {}).get("steady_periods"), "d") if s.get("lco", {}).get(
+                    "reached") else "-",
+                fmt(c.get("iterations_mean"), ".2f"),
+                fmt(c.get("outer_correctors_mean"), ".2f"),
+                " / ".join(f"{100 * p / total:.0f}" for p in parts) if c else "-",
+            ]
+        )
+    return rows
+
+
+def read_csv_tsv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--name", required=True)
+    ap.add_argument("--studies", nargs="+", required=True)
+    ap.add_argument("--conditions", nargs="+", required=True)
+    ap.add_argument("--logs", default="logs")
+    args = ap.parse_args()
+    results = Path(args.results)
+    study_dir = results / args.name
+    logs = Path(args.logs) / args.name
+    out = results / "report.md"
+    done = [c for c in args.conditions if all(
+        (study_dir / c / f"acc/{s}/choice_{s}.json").exists() for s in args.studies)]
+    failed = [c for c in args.conditions if c not in done]
+    L = [f"# peh-acc: study `{args.name}`", ""]
+    L += [f"{len(done)} of {len(args.conditions)} conditions complete."
+          + (f" Failed or missing: {', '.join(failed)}." if failed else ""), ""]
+    for study in args.studies:
+        path = study_dir / f"summary_{study}.csv"
+        rows = read_csv(path) if path.exists() else None
+        L += [f"## Study `{study}`", ""]
+        if rows is None:
+            L += ["(no summary: the study's gather did not run; see the failures below)", ""]
+        else:
+            two = any(r.get("acc_two_way_V") for r in rows)
+            head = ["condition", "f (Hz)", "tip amp. (m)", "ACC range (m)", "ACC V",
+                    "best range (m)", "best V", "exact optimum (m)", "exact V", "ACC / best",
+                    "ACC optimal R (Ohm)"] + (["ACC two-way V", "best two-way V"] if two else [])
+            body = []
+            for r in rows:
+                line = [r["condition"], fmt(r["frequency_Hz"], ".2f"),
+                        fmt(r["tip_amplitude_m"], ".3f"), rng(r["acc_x1_m"], r["acc_x2_m"]),
+                        fmt(r["acc_peak_V"], ".3g"), rng(r["best_x1_m"], r["best_x2_m"]),
+                        fmt(r["best_peak_V"], ".3g"), rng(r["exact_x1_m"], r["exact_x2_m"]),
+                        fmt(r["exact_peak_V"], ".3g"), fmt(r["acc_over_best"], ".3f"),
+                        fmt(r.get("acc_optimal_R_Ohm"), ".3g")]
+                if two:
+                    line += [fmt(r.get("acc_two_way_V"), ".3g"), fmt(r.get("best_two_way_V"), ".3g")]
+                body.append(line)
+            L += table(head, body)
+        robust = study_dir / "robust.csv"
+        if study == args.studies[0] and robust.exists():
+            rr = read_csv(robust)
+            L += ["### One design for every condition (one-way, from the same psi fields)", ""]
+            for goal in ("worst_case", "mean"):
+                g = [r for r in rr if r["goal"] == goal]
+                if not g:
+                    continue
+                L += [f"Best {goal.replace('_', '-')} power: electrode "
+                      f"{rng(g[0]['x1_m'], g[0]['x2_m'])} m with R = {fmt(g[0]['R_Ohm'], '.3g')} Ohm.", ""]
+                L += table(["condition", "power (W)", "own best (W)", "loss (%)"],
+                           [[r["condition"], fmt(r["power_W"], ".3g"), fmt(r["own_best_W"], ".3g"),
+                             fmt(r["loss_percent"], ".1f")] for r in g])
+    L += ["## Conditions", ""]
+    for c in done:
+        d = study_dir / c
+        L += [f"### {c}", ""]
+        for study in args.studies:
+            L += [f"![ranking {study}]({args.name}/{c}/acc/{study}/ranking_{study}.png)", ""]
+        for pic in ("psi", "snapshots", "flow"):
+            if (d / f"figures/{pic}.png").exists():
+                L += [f"![{pic}]({args.name}/{c}/figures/{pic}.png)", ""]
+    L += ["## Cost", ""]
+    L += table(["condition", "full run (s)", "range runs (s)", "simulated to (s)",
+                "steady periods", "iterations / step", "correctors / step",
+                "fluid / beam / exchange (%)"], cost_rows(study_dir, args.conditions))
+    if failed:
+        L += ["## Failed conditions", ""]
+        L += table(["condition", "reason (end of its log)"],
+                   [[c, failure(logs, c).replace("|", "/")] for c in failed])
+    tmp = out.with_suffix(".md.partial")
+    tmp.write_text("\n".join(L) + "\n")
+    tmp.replace(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,56 @@
+"""Run one electrode range two-way, warm-started from the condition's limit cycle.
+
+Glue only: the range's ends come from its name (c050: 50 % coverage from the tip;
+m250: centred at 0.250 m; acc / best: the ACC choice and the best one-way range of the
+study), the cap on its length from the source run's period; the physics is
+``python -m beam_solver fsi --warm-start``.
+"""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+sm = snakemake  # noqa: F821 (the snakemake object)
+scene = yaml.safe_load(Path(sm.input.scene).read_text())
+source = json.loads(Path(sm.input.source).read_text())
+choice = json.loads(Path(sm.input.choice).read_text())
+name = sm.wildcards.range
+beam = scene["beam"]
+x0 = beam["clamp"][0]  # the scene's axis is along x (direction 0)
+tip = x0 + beam["length"]
+if name in ("acc", "best"):
+    picked = choice["chosen" if name == "acc" else "best_by_voltage"]
+    x1, x2 = picked["x1_m"], picked["x2_m"]
+elif name.startswith("c"):
+    x1, x2 = tip - float(name[1:]) / 100.0 * beam["length"], tip
+elif name.startswith("m"):
+    mid, half = float(name[1:]) / 1000.0, 0.5 * float(sm.params.length)
+    x1, x2 = max(x0, mid - half), min(tip, mid + half)
+else:
+    sys.exit(f"range '{name}': expected acc, best, cNNN (coverage %) or mNNN (centre, mm)")
+lco = source["lco"]
+if not lco.get("reached"):
+    sys.exit(f"{sm.input.source}: the full-coverage run has no limit cycle to start from")
+end = source["end_time"] + float(sm.params.warm_periods) / lco["frequency_hz"]
+run_dir = Path(sm.output.summary).parent
+cmd = [
+    sys.executable, "-m", "beam_solver", "fsi", sm.input.scene,
+    "--set", f"circuit.electrode=[{x1!r}, {x2!r}]",
+    "--set", "circuit.coupling=two_way",
+    "--set", f"time.end={end!r}",
+    "--warm-start", sm.params.source_dir,
+    "--out", str(run_dir), "--restart-changed", "--allow-unsettled", "--quiet",
+]  # fmt: skip
+with open(sm.log[0], "w") as log:
+    log.write(" ".join(cmd) + "\n")
+    log.flush()
+    rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+if rc != 0:
+    tail = Path(sm.log[0]).read_text().splitlines()[-25:]
+    sys.exit(f"range {name} [{x1:.4g}, {x2:.4g}] m failed; end of {sm.log[0]}:\n" + "\n".join(tail))
+summary = json.loads((run_dir / "summary.json").read_text())
+summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2}
+(run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
