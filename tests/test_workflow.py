@@ -1,34 +1,201 @@
-"""The smoke workflow end to end: scene check, beam run, ACC ranking, report."""
+"""The workflow: job counts of every config (dry runs), the smoke study end to end with a
+coupled fluid job, a rerun of one changed condition only, refused configurations, the
+SLURM profile, and a killed study resumed from its checkpoints (slow)."""
 
 import json
+import os
+import re
+import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import pytest
+import yaml
+
 ROOT = Path(__file__).resolve().parents[1]
+needs_openfoam = pytest.mark.skipif(shutil.which("pimpleFoam") is None, reason="no pimpleFoam")
 
 
-def _snakemake(*args, cwd):
+def _snakemake(*args, cwd, **kw):
     cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), *args]
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, **kw)
 
 
-def test_smoke_workflow_runs_and_ranks(tmp_path):
+def _job_counts(output: str) -> dict[str, int]:
+    """The 'Job stats' table of a dry run."""
+    table = output[output.index("Job stats:") :].split("\n\n")[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
+
+
+# the graph of each config; two_way_ranges/warm_range counts follow the scene's circuit
+EXPECTED = {
+    # 12 conditions x 2 studies one-way; one condition confirmed: ACC + best range per study
+    "config.yaml": {"check_scene": 12, "fsi": 12, "acc_rank": 24, "warm_range": 4,
+                    "two_way_ranges": 2, "gather": 2, "figures": 12, "report": 1},
+    # every range two-way: (19 coverages + ACC + best) + (20 centres + ACC + best) each
+    "paper.yaml": {"check_scene": 12, "fsi": 12, "acc_rank": 24, "warm_range": 12 * 43,
+                   "two_way_ranges": 24, "gather": 2},
+    # base excitation, no fluid: no fsi job, no mesh, no range runs
+    "structure.yaml": {"check_scene": 1, "beam": 1, "acc_rank": 3, "gather": 3},
+    "smoke.yaml": {"check_scene": 1, "fsi": 1, "acc_rank": 1, "warm_range": 2,
+                   "two_way_ranges": 1, "gather": 1},
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_dry_run_job_counts(name, tmp_path):
+    proc = _snakemake("-n", "--configfile", str(ROOT / "config" / name), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    counts = _job_counts(proc.stdout + proc.stderr)
+    for rule, n in EXPECTED[name].items():
+        assert counts.get(rule, 0) == n, (rule, counts)
+    if name == "structure.yaml":
+        assert "fsi" not in counts and "warm_range" not in counts
+
+
+def test_one_way_scene_runs_no_range_jobs(tmp_path):
+    """The same study with nothing to confirm: one-way ranges are circuit solves only."""
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["confirm"] = []
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    proc = _snakemake("-n", "--configfile", str(path), cwd=tmp_path)
+    counts = _job_counts(proc.stdout + proc.stderr)
+    assert "warm_range" not in counts and counts["fsi"] == 12
+
+
+def test_slurm_profile_dry_run(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    proc = _snakemake(
+        "-n", "--profile", str(ROOT / "workflow/profiles/slurm"), "--configfile",
+        str(ROOT / "config/config.yaml"), cwd=tmp_path,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert _job_counts(proc.stdout + proc.stderr)["fsi"] == 12
+
+
+@pytest.mark.parametrize(
+    "change, named",
+    [
+        ({"studies": ["tipp"]}, "tipp"),
+        ({"condtions": {}}, "condtions"),
+        ({"accuracy": "ultra"}, "ultra"),
+        ({"conditions": {"a": {"fluid.inlet_velocty": 3.0}}, "confirm": []}, "inlet_velocty"),
+        ({"conditions": {"a": {"fluid.inlet_velocity": -3.0}}, "confirm": []}, "inlet_velocity"),
+        ({"confirm": ["nowhere"]}, "nowhere"),
+    ],
+)
+def test_bad_workflow_config_is_refused_naming_the_field(change, named, tmp_path):
+    cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
+    cfg["scene"] = str(ROOT / cfg["scene"])
+    cfg.update(change)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    proc = _snakemake("-n", "--configfile", str(bad), cwd=tmp_path)
+    assert proc.returncode != 0
+    assert named in proc.stdout + proc.stderr
+
+
+def test_changing_one_condition_reruns_only_it(tmp_path):
+    """Two structure-only conditions run for real; changing one condition's values makes
+    a dry run schedule that condition and what gathers over both, nothing else."""
+    cfg = {
+        "results": "results", "name": "two", "scene": str(ROOT / "config/scenes/smoke.yaml"),
+        "accuracy": "default", "accuracy_levels": {"default": {}},
+        "conditions": {"a": {}, "b": {"loads.base_acceleration.amplitude": 2.0}},
+        "studies": ["tip"],
+    }  # fmt: skip
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run = _snakemake("--configfile", str(path), "--cores", "2", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr[-3000:]
+    again = _snakemake("-n", "--configfile", str(path), cwd=tmp_path)
+    assert "Nothing to be done" in again.stdout + again.stderr
+    cfg["conditions"]["b"]["loads.base_acceleration.amplitude"] = 3.0
+    path.write_text(yaml.safe_dump(cfg))
+    dry = _snakemake("-n", "--configfile", str(path), cwd=tmp_path)
+    out = dry.stdout + dry.stderr
+    counts = _job_counts(out)
+    assert counts["check_scene"] == 1 and counts["beam"] == 1 and counts["acc_rank"] == 1
+    assert "results/two/b/scene.json" in out and "results/two/a/scene.json" not in out
+
+
+@needs_openfoam
+def test_smoke_study_runs_end_to_end_with_a_coupled_fluid_job(tmp_path):
     proc = _snakemake("--configfile", str(ROOT / "config/smoke.yaml"), "--cores", "2", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
+    cond = tmp_path / "results/smoke/slow"
+    fsi = json.loads((cond / "fsi/summary.json").read_text())
+    assert fsi["stopped"] == "limit cycle" and fsi["lco"]["reached"]
+    # the base excitation's frequency, 4 Hz, is what the coupled run settles on
+    assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
+    choice = json.loads((cond / "acc/tip/choice_tip.json").read_text())
+    assert 0.12 <= choice["chosen"]["x1_m"] < choice["chosen"]["x2_m"] <= 0.7 + 1e-12
+    two_way = (cond / "acc/tip/two_way_tip.csv").read_text().splitlines()
+    assert two_way[0].startswith("range,") and len(two_way) == 3  # acc and best
+    for name in ("acc", "best"):
+        run = json.loads((cond / f"ranges/tip/{name}/summary.json").read_text())
+        assert run["warm_start"]["time"] == pytest.approx(fsi["end_time"])
     report = (tmp_path / "results/report.md").read_text()
-    assert "Study `tip`" in report and "Study `length`" in report
-    choice = json.loads((tmp_path / "results/smoke/acc/tip/choice_tip.json").read_text())
-    x1, x2 = choice["chosen"]["x1_m"], choice["chosen"]["x2_m"]
-    assert 0.12 <= x1 < x2 <= 0.7 + 1e-12
-    # a second run has nothing to do
-    again = _snakemake("--configfile", str(ROOT / "config/smoke.yaml"), "-n", cwd=tmp_path)
+    assert "| slow |" in report and "```json" not in report
+    for png in re.findall(r"!\[[^]]*\]\(([^)]+)\)", report):
+        assert (tmp_path / "results" / png).stat().st_size > 1000, png
+    again = _snakemake("-n", "--configfile", str(ROOT / "config/smoke.yaml"), cwd=tmp_path)
     assert "Nothing to be done" in again.stdout + again.stderr
 
 
-def test_bad_workflow_config_is_refused(tmp_path):
-    bad = tmp_path / "bad.yaml"
-    bad.write_text("scenes: {smoke: config/scenes/smoke.yaml}\nstudies: [tipp]\n")
-    proc = _snakemake("--configfile", str(bad), "-n", cwd=tmp_path)
-    assert proc.returncode != 0
-    assert "tipp" in proc.stdout + proc.stderr
+def _pimple_foams(under: Path) -> list[int]:
+    out = subprocess.run(["pgrep", "-f", "pimpleFoam"], capture_output=True, text=True).stdout
+    pids = []
+    for pid in out.split():
+        try:
+            if str(under) in os.readlink(f"/proc/{pid}/cwd"):
+                pids.append(int(pid))
+        except OSError:
+            continue
+    return pids
+
+
+@pytest.mark.slow
+@needs_openfoam
+def test_killed_study_resumes_from_its_checkpoint(tmp_path):
+    """SIGKILL the smoke study's pimpleFoam mid-run, then SIGINT snakemake: nothing is
+    left running, the same command resumes the coupled run from its last checkpoint and
+    ends on the same limit cycle as an uninterrupted run."""
+    cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
+    cfg["scene"] = str(ROOT / cfg["scene"])
+    cfg["confirm"] = []
+    path = tmp_path / "k.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--configfile",
+           str(path), "--cores", "1"]  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ck = tmp_path / "results/smoke/slow/fsi/checkpoints"
+    deadline = time.time() + 300
+    while time.time() < deadline and not any(
+        float(p.stem) >= 0.5 for p in (ck.glob("*.npz") if ck.is_dir() else [])
+    ):
+        time.sleep(0.5)
+    for pid in _pimple_foams(tmp_path):
+        os.kill(pid, signal.SIGKILL)
+    time.sleep(2)
+    proc.send_signal(signal.SIGINT)
+    proc.wait(timeout=60)
+    time.sleep(2)
+    assert not _pimple_foams(tmp_path)
+    rerun = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert rerun.returncode == 0, rerun.stderr[-3000:]
+    resumed = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
+    assert resumed["resumed_from"] is not None and resumed["resumed_from"] >= 0.5
+    clean = tmp_path / "clean"
+    subprocess.run(
+        [sys.executable, "-m", "beam_solver", "fsi", str(tmp_path / "results/smoke/slow/scene.json"),
+         "--out", str(clean), "--quiet"], check=True, capture_output=True,
+    )  # fmt: skip
+    whole = json.loads((clean / "summary.json").read_text())
+    assert resumed["end_time"] == pytest.approx(whole["end_time"])
+    for key in ("tip_amplitude_m", "voltage_peak_V", "frequency_hz"):
+        assert resumed["lco"][key] == pytest.approx(whole["lco"][key], rel=1e-6)

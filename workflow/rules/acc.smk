@@ -27,9 +27,6 @@ rule acc_rank:
         f"logs/{NAME}/{{condition}}/acc_{{study}}.log",
     benchmark:
         f"{COND_DIR}/benchmarks/acc_{{study}}.tsv"
-    resources:
-        mem_mb=2000,
-        runtime=10,
     shell:
         "python -m acc rank {input} --study {wildcards.study} --out {params.out} "
         "{params.options} > {log} 2>&1 || {{ tail -n 5 {log} >&2; exit 1; }}"

@@ -22,10 +22,5 @@ rule warm_range:
         f"logs/{NAME}/{{condition}}/range_{{study}}_{{range}}.log",
     benchmark:
         f"{COND_DIR}/benchmarks/range_{{study}}_{{range}}.tsv"
-    threads: 1
-    resources:
-        mem_mb=1500,
-        disk_mb=1000,
-        runtime=30,
     script:
         "../scripts/warm_range.py"

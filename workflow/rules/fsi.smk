@@ -17,11 +17,6 @@ rule fsi:
         f"logs/{NAME}/{{condition}}/fsi.log",
     benchmark:
         f"{COND_DIR}/benchmarks/fsi.tsv"
-    threads: 1
-    resources:
-        mem_mb=1500,
-        disk_mb=1500,
-        runtime=60,
     shell:
         "python -m beam_solver fsi {input.scene} --out {params.run_dir} --restart-changed "
         "--quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
@@ -38,9 +33,6 @@ rule beam:
         f"logs/{NAME}/{{condition}}/beam.log",
     benchmark:
         f"{COND_DIR}/benchmarks/beam.tsv"
-    resources:
-        mem_mb=500,
-        runtime=10,
     shell:
         "python -m beam_solver run {input.scene} --out $(dirname {output.npz}) --quiet "
         "> {log} 2>&1 || {{ tail -n 25 {log} >&2; exit 1; }}"
