@@ -28,11 +28,19 @@ from peh_scene import Scene
 from peh_scene.fluid import Fluid
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
+from .case_setup import (
+    BuildError,
+    forces_function,
+    install_case,
+    write_coupling,
+    write_dict,
+)
 from .checkmesh import check_mesh
+from .existing import build_existing
 from .foam import run_utility
-from .geometry import Geometry, geometry_for
+from .geometry import COARSE_CELLS_ALONG_BEAM, MESH_LEVELS, Geometry, geometry_for
 from .geometry.base import Baffle
-from .lumped_point import LumpedAxis, lumped_locations, movement_dict
+from .lumped_point import LumpedAxis, lumped_locations
 from .traction import traction_functions
 
 __all__ = [
@@ -45,17 +53,6 @@ __all__ = [
 ]
 
 Progress = Callable[[str], None]
-
-
-class BuildError(RuntimeError):
-    """A case that cannot be built; the message names the field, file or value."""
-
-
-def write_dict(path: Path, entries: dict[str, Any]) -> None:
-    """Write (or update) the dictionary file ``path`` with ``entries`` through foamlib."""
-    with FoamFile(path) as f:
-        for key, value in entries.items():
-            f[key] = value
 
 
 def _copy_templates(case: Path) -> None:
@@ -175,54 +172,6 @@ def _parabolic_inlet(case: Path, geometry: Geometry, mean_speed: float) -> None:
         f["boundaryField"][geometry.inlet]["value"] = values
 
 
-#: Constraint patch types whose pointDisplacement must be of the same type.
-CONSTRAINT_TYPES = ("empty", "symmetry", "symmetryPlane", "wedge", "cyclic", "cyclicAMI")
-
-
-def patch_types(case: Path) -> dict[str, str]:
-    """Patch name -> type, from ``constant/polyMesh/boundary``."""
-    entries = FoamFile(case / "constant/polyMesh/boundary")[None]
-    return {name: str(d["type"]) for name, d in entries}
-
-
-def write_point_displacement(case: Path, beam_patches: list[str] | tuple[str, ...]) -> None:
-    """``0/pointDisplacement``: lumped-point motion on the beam, zero elsewhere.
-
-    Walls, inlets and outlets get fixed zero displacement (``slip`` let the wall points
-    drift off a straight wall in a sawtooth); constraint patches their own type.
-    """
-    boundary: dict[str, Any] = {}
-    for name, kind in patch_types(case).items():
-        if name in beam_patches:
-            boundary[name] = {"type": "lumpedPointDisplacement", "value": [0.0, 0.0, 0.0]}
-        elif kind in CONSTRAINT_TYPES:
-            boundary[name] = {"type": kind}
-        else:
-            boundary[name] = {"type": "fixedValue", "value": [0.0, 0.0, 0.0]}
-    with FoamFieldFile(case / "0/pointDisplacement") as f:
-        f.dimensions = [0, 1, 0, 0, 0, 0, 0]
-        f.internal_field = [0.0, 0.0, 0.0]
-        f.boundary_field = boundary
-        f["FoamFile"]["class"] = "pointVectorField"
-
-
-def forces_function(patches: list[str], rho: float, cofr: tuple[float, float, float]) -> dict:
-    """A ``forces`` function object on the beam patches, every time step."""
-    return {
-        "type": "forces",
-        "libs": ["forces"],
-        "writeControl": "timeStep",
-        "writeInterval": 1,
-        "patches": list(patches),
-        "p": "p",
-        "U": "U",
-        "rho": "rhoInf",
-        "rhoInf": float(rho),
-        "CofR": list(cofr),
-        "log": False,
-    }
-
-
 def write_controls(
     case: Path,
     fluid: Fluid,
@@ -266,51 +215,11 @@ def write_controls(
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
 
 
-#: fluid.mesh_motion -> OpenFOAM motion solver (both solve for cellDisplacement)
-MOTION_SOLVERS = {"laplacian": "displacementLaplacian", "sbr_stress": "displacementSBRStress"}
-
-
-def write_coupling(
-    case: Path,
-    beam_patches: list[str] | tuple[str, ...],
-    axis: LumpedAxis,
-    s: Any,
-    density: float,
-    mesh_motion: str = "laplacian",
-) -> None:
-    """What any case needs to move with the beam: motion solver, coupler, comms dir."""
-    solver = MOTION_SOLVERS[mesh_motion]
-    with FoamFile(case / "constant/dynamicMeshDict") as f:
-        f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
-        f["motionSolverLibs"] = ["fvMotionSolvers"]
-        f["solver"] = solver
-        f[f"{solver}Coeffs"] = {
-            "diffusivity": ("quadratic", "inverseDistance", list(beam_patches))
-        }
-    write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
-    write_point_displacement(case, beam_patches)
-    (case / "comms").mkdir(exist_ok=True)
-    (case / "case.foam").touch()
-
-
 def _refinement(fluid: Fluid) -> float:
     """Cells per direction relative to the coarse level of the fluid's geometry."""
-    from .geometry import COARSE_CELLS_ALONG_BEAM, MESH_LEVELS
-
     if fluid.cells_along_beam is not None:
         return fluid.cells_along_beam / COARSE_CELLS_ALONG_BEAM[fluid.geometry]
     return MESH_LEVELS[fluid.mesh]
-
-
-def install_case(tmp: Path, out: Path, report) -> FluidCase:
-    """Move a case completed in ``tmp`` to ``out`` (replacing it) and open it."""
-    if out.exists():
-        shutil.rmtree(out)
-    tmp.rename(out)
-    case = FluidCase(out)
-    report.log = out / "log.checkMesh"
-    case.mesh_report = report
-    return case
 
 
 def build_case(
@@ -355,8 +264,6 @@ def build_case(
     if out.exists() and not overwrite:
         raise BuildError(f"{out}: exists (use --overwrite to replace it)")
     if fluid.geometry == "existing":
-        from .existing import build_existing
-
         return build_existing(scene, out, end_time=end_time, overwrite=overwrite, progress=say)
 
     beam = scene.beam

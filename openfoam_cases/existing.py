@@ -22,9 +22,11 @@ from foamlib import FoamFieldFile, FoamFile
 from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
+from .case_setup import BuildError, forces_function, install_case, write_coupling
 from .checkmesh import check_mesh
 from .foam import run_utility, time_directories
 from .lumped_point import LumpedAxis, lumped_locations
+from .traction import traction_functions
 
 __all__ = ["build_existing", "INCOMPRESSIBLE_SOLVERS"]
 
@@ -90,8 +92,6 @@ def _patch_problems(boundary: Path, beam_patches: list[str]) -> list[str]:
 
 
 def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, depth: float):
-    from .builder import forces_function
-
     fluid = scene.fluid
     assert fluid is not None
     beams = list(fluid.case.beam_patches)  # type: ignore[union-attr]
@@ -110,8 +110,6 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
             beams, fluid.density, (*scene.beam.clamp, 0.5 * depth)
         )
         if fluid.viscous_traction:
-            from .traction import traction_functions
-
             functions.update(traction_functions(beams))
         f["functions"] = functions
     with FoamFile(case / "system/fvSolution") as f:
@@ -155,8 +153,6 @@ def build_existing(
     BuildError
         Listing every reason the case cannot be coupled.
     """
-    from .builder import BuildError, install_case, write_coupling
-
     say = progress or (lambda _line: None)
     fluid = scene.fluid
     assert fluid is not None and fluid.case is not None

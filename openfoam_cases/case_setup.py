@@ -1,0 +1,124 @@
+"""What a built case and a case one brings share: the files that couple it to the beam.
+
+:mod:`.builder` writes whole cases, :mod:`.existing` adapts a copied one; both give the
+case the same motion solver, lumped-point coupler, point displacement, ``forces``
+function object and comms directory, and install it the same way.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+from typing import Any
+
+from foamlib import FoamFieldFile, FoamFile
+
+from .case import FluidCase
+from .lumped_point import LumpedAxis, movement_dict
+
+__all__ = [
+    "BuildError",
+    "CONSTRAINT_TYPES",
+    "MOTION_SOLVERS",
+    "forces_function",
+    "install_case",
+    "patch_types",
+    "write_coupling",
+    "write_dict",
+    "write_point_displacement",
+]
+
+
+class BuildError(RuntimeError):
+    """A case that cannot be built; the message names the field, file or value."""
+
+
+def write_dict(path: Path, entries: dict[str, Any]) -> None:
+    """Write (or update) the dictionary file ``path`` with ``entries`` through foamlib."""
+    with FoamFile(path) as f:
+        for key, value in entries.items():
+            f[key] = value
+
+
+#: Constraint patch types whose pointDisplacement must be of the same type.
+CONSTRAINT_TYPES = ("empty", "symmetry", "symmetryPlane", "wedge", "cyclic", "cyclicAMI")
+
+
+def patch_types(case: Path) -> dict[str, str]:
+    """Patch name -> type, from ``constant/polyMesh/boundary``."""
+    entries = FoamFile(case / "constant/polyMesh/boundary")[None]
+    return {name: str(d["type"]) for name, d in entries}
+
+
+def write_point_displacement(case: Path, beam_patches: list[str] | tuple[str, ...]) -> None:
+    """``0/pointDisplacement``: lumped-point motion on the beam, zero elsewhere.
+
+    Walls, inlets and outlets get fixed zero displacement (``slip`` let the wall points
+    drift off a straight wall in a sawtooth); constraint patches their own type.
+    """
+    boundary: dict[str, Any] = {}
+    for name, kind in patch_types(case).items():
+        if name in beam_patches:
+            boundary[name] = {"type": "lumpedPointDisplacement", "value": [0.0, 0.0, 0.0]}
+        elif kind in CONSTRAINT_TYPES:
+            boundary[name] = {"type": kind}
+        else:
+            boundary[name] = {"type": "fixedValue", "value": [0.0, 0.0, 0.0]}
+    with FoamFieldFile(case / "0/pointDisplacement") as f:
+        f.dimensions = [0, 1, 0, 0, 0, 0, 0]
+        f.internal_field = [0.0, 0.0, 0.0]
+        f.boundary_field = boundary
+        f["FoamFile"]["class"] = "pointVectorField"
+
+
+def forces_function(patches: list[str], rho: float, cofr: tuple[float, float, float]) -> dict:
+    """A ``forces`` function object on the beam patches, every time step."""
+    return {
+        "type": "forces",
+        "libs": ["forces"],
+        "writeControl": "timeStep",
+        "writeInterval": 1,
+        "patches": list(patches),
+        "p": "p",
+        "U": "U",
+        "rho": "rhoInf",
+        "rhoInf": float(rho),
+        "CofR": list(cofr),
+        "log": False,
+    }
+
+
+#: fluid.mesh_motion -> OpenFOAM motion solver (both solve for cellDisplacement)
+MOTION_SOLVERS = {"laplacian": "displacementLaplacian", "sbr_stress": "displacementSBRStress"}
+
+
+def write_coupling(
+    case: Path,
+    beam_patches: list[str] | tuple[str, ...],
+    axis: LumpedAxis,
+    s: Any,
+    density: float,
+    mesh_motion: str = "laplacian",
+) -> None:
+    """What any case needs to move with the beam: motion solver, coupler, comms dir."""
+    solver = MOTION_SOLVERS[mesh_motion]
+    with FoamFile(case / "constant/dynamicMeshDict") as f:
+        f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
+        f["motionSolverLibs"] = ["fvMotionSolvers"]
+        f["solver"] = solver
+        f[f"{solver}Coeffs"] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
+    write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
+    write_point_displacement(case, beam_patches)
+    (case / "comms").mkdir(exist_ok=True)
+    (case / "case.foam").touch()
+
+
+def install_case(tmp: Path, out: Path, report) -> FluidCase:
+    """Move a case completed in ``tmp`` to ``out`` (replacing it) and open it."""
+    if out.exists():
+        shutil.rmtree(out)
+    tmp.rename(out)
+    case = FluidCase(out)
+    report.log = out / "log.checkMesh"
+    case.mesh_report = report
+    return case
