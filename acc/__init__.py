@@ -35,7 +35,7 @@ from .criterion import (
     tip_profile,
 )
 from .optimum import ExactOptimum, exact_optimum, optimal_resistance
-from .params import CircuitConstants, circuit_constants, paper_constants
+from .params import CircuitConstants
 from .rank import RankedRange, Ranking, rank_study
 from .record import PsiRecord, RecordError, load_record
 from .steady import (
@@ -77,8 +77,6 @@ __all__ = [
     "Ranking",
     "RankedRange",
     "CircuitConstants",
-    "circuit_constants",
-    "paper_constants",
     "load_record",
     "PsiRecord",
     "RecordError",

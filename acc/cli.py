@@ -10,7 +10,7 @@ from pathlib import Path
 
 from . import __version__
 from .output import csv_bytes, figure_bytes, json_bytes, write_files
-from .params import CircuitConstants, default_clamp_x, paper_constants
+from .params import CircuitConstants
 from .rank import COLUMNS, PAPER_COVERAGES, PAPER_X_MID, STUDIES, Ranking, rank_study
 from .record import PsiRecord, load_record
 
@@ -23,7 +23,8 @@ Rank electrode ranges of a piezoelectric beam by the averaged curvature criterio
 The input is the beam solver's npz: t [nt] (s), s [ns] (m, arc length from the
 clamp) or axial [ns] (m), psi [nt, ns] (rad, time first), and optionally theta
 (N m/V), capacitance_per_length (F/m), resistance (Ohm). Stations are x = axial when
-present, else clamp_x + s.
+present, else clamp_x + s (--clamp-x is then required). Each circuit constant comes
+from its option, else from the npz; one found in neither is an error.
 
 Studies:
   tip     x2 at the tip; coverage 10 %, 15 %, ..., 100 % of the beam length from the
@@ -81,7 +82,6 @@ def _count(text: str) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    paper = paper_constants()
     parser = argparse.ArgumentParser(
         prog="python -m acc",
         description="Averaged curvature criterion (ACC): electrode ranking from psi(x, t).",
@@ -113,16 +113,15 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="M",
         help="axial coordinate of the clamp, m; used as x = clamp_x + s when the "
-        f"npz has no 'axial' key (default {default_clamp_x():g}, the scene "
-        "model's clamp)",
+        "npz has no 'axial' key (required then; the beam solver's npz has one)",
     )
     rank.add_argument(
         "--theta",
         type=_finite,
         default=None,
         metavar="NM_PER_V",
-        help="coupling theta = e31 b (hS + hP), N m/V; overrides the npz value; "
-        f"when neither is given the paper's {paper.theta:.6g} is used",
+        help="coupling theta = e31 b (hS + hP), N m/V; overrides the npz value "
+        "(required when the npz has none)",
     )
     rank.add_argument(
         "--capacitance",
@@ -130,14 +129,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="F_PER_M",
         help="capacitance per electrode length c = 2 b eps33 / hP, F/m; overrides "
-        f"the npz value; default the paper's {paper.c:.6g}",
+        "the npz value (required when the npz has none)",
     )
     rank.add_argument(
         "--resistance",
         type=_positive,
         default=None,
         metavar="OHM",
-        help=f"load resistance R, Ohm; overrides the npz value; default the paper's {paper.R:g}",
+        help="load resistance R, Ohm; overrides the npz value (required when the npz has none)",
     )
     rank.add_argument(
         "--length",
@@ -197,19 +196,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _constants(record: PsiRecord, args) -> tuple[CircuitConstants, dict[str, str]]:
-    paper = paper_constants()
     values, sources = {}, {}
-    for key, option, stored, default in (
-        ("theta", args.theta, record.theta, paper.theta),
-        ("capacitance_per_length", args.capacitance, record.c, paper.c),
-        ("resistance", args.resistance, record.R, paper.R),
+    missing = []
+    for key, flag, option, stored in (
+        ("theta", "--theta", args.theta, record.theta),
+        ("capacitance_per_length", "--capacitance", args.capacitance, record.c),
+        ("resistance", "--resistance", args.resistance, record.R),
     ):
         if option is not None:
             values[key], sources[key] = option, "option"
         elif stored is not None:
             values[key], sources[key] = stored, "npz"
         else:
-            values[key], sources[key] = default, "default (paper value)"
+            missing.append(f"{key} ({flag})")
+    if missing:
+        raise ValueError(
+            f"{record.path}: no circuit constant {', '.join(missing)} in the npz or on the "
+            "command line (the beam solver stores them for a beam with piezoelectric layers)"
+        )
     return CircuitConstants(
         values["theta"], values["capacitance_per_length"], values["resistance"]
     ), sources
@@ -224,7 +228,7 @@ def _choice(
     record: PsiRecord,
     constants: CircuitConstants,
     sources: dict[str, str],
-    clamp_x: float,
+    clamp_x: float | None,
     seconds: float,
 ) -> dict:
     best_v, best_p = ranking.best("voltage"), ranking.best("power")
@@ -271,8 +275,7 @@ def _rank(args) -> int:
     from .figure import ranking_figure  # matplotlib only when a figure is drawn
 
     start = time.perf_counter()
-    clamp_x = default_clamp_x() if args.clamp_x is None else args.clamp_x
-    record = load_record(args.npz, clamp_x)
+    record = load_record(args.npz, args.clamp_x)
     constants, sources = _constants(record, args)
     ranking = rank_study(
         args.study,
@@ -290,7 +293,7 @@ def _rank(args) -> int:
     table = csv_bytes(COLUMNS, [r.as_dict() for r in ranking.rows])
     figure = figure_bytes(ranking_figure(ranking), fmt=args.figure_format)
     choice = json_bytes(
-        _choice(ranking, record, constants, sources, clamp_x, time.perf_counter() - start)
+        _choice(ranking, record, constants, sources, args.clamp_x, time.perf_counter() - start)
     )
     s = args.study
     paths = write_files(

@@ -4,9 +4,9 @@ Keys read (SI units):
 
 ``t`` (nt,) s; ``s`` (ns,) arc length from the clamp, m; ``axial`` (ns,) axial
 coordinate of each station on the undeformed axis, m (optional; used as x when
-present, else ``x = clamp_x + s``); ``psi`` (nt, ns) rad, time first; and optionally
-``voltage`` (nt,) V and the scalars ``theta`` (N m/V), ``capacitance_per_length``
-(F/m), ``resistance`` (Ohm).
+present, else ``x = clamp_x + s`` with ``clamp_x`` given); ``psi`` (nt, ns) rad,
+time first; and optionally ``voltage`` (nt,) V and the scalars ``theta`` (N m/V),
+``capacitance_per_length`` (F/m), ``resistance`` (Ohm).
 
 Every problem is reported as one line naming the file, the key and what is wrong.
 """
@@ -103,16 +103,16 @@ def _scalar(path, data, key: str, positive: bool) -> float | None:
     return v
 
 
-def load_record(path, clamp_x: float) -> PsiRecord:
+def load_record(path, clamp_x: float | None = None) -> PsiRecord:
     """Read and check a rotation record.
 
     Parameters
     ----------
     path : str or Path
         An ``.npz`` file with the keys described in the module docstring.
-    clamp_x : float, m
+    clamp_x : float or None, m
         Axial coordinate of the clamp, used as ``x = clamp_x + s`` when the file
-        has no ``axial`` key.
+        has no ``axial`` key (such a file without ``clamp_x`` is refused).
 
     Returns
     -------
@@ -150,6 +150,12 @@ def load_record(path, clamp_x: float) -> PsiRecord:
         x = _vector(path, data, "axial", increasing=True)
         x_source = "axial"
     else:
+        if clamp_x is None:
+            _fail(
+                path,
+                "has no key 'axial': give the clamp's axial coordinate (--clamp-x) to "
+                "place the stations at clamp_x + s",
+            )
         if not math.isfinite(float(clamp_x)):
             _fail(path, f"clamp_x must be finite, got {clamp_x!r}")
         x = float(clamp_x) + _vector(path, data, "s", increasing=True)

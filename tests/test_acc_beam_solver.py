@@ -81,11 +81,8 @@ def records(tmp_path_factory):
 
 
 def constants(rec):
-    paper = acc.paper_constants()
-    theta = float(rec.get("theta", paper.theta))
-    c = float(rec.get("capacitance_per_length", paper.c))
-    R = float(rec.get("resistance", R_LOAD))
-    return theta, c, R
+    # the solver stores the circuit constants of a scene with a circuit
+    return float(rec["theta"]), float(rec["capacitance_per_length"]), float(rec["resistance"])
 
 
 def stations(rec):

@@ -30,8 +30,18 @@ def field():
     )
 
 
+# the circuit constants the beam solver stores for the paper's flag, computed by hand:
+# theta = e31 b (hS + hP) = -12.54 * 1 * 4e-4, c = 2 b eps33 / hP = 2 * 1.3281e-8 / 1e-4
+CONSTANTS = {
+    "theta": np.float64(-5.016e-3),
+    "capacitance_per_length": np.float64(2.6562e-4),
+    "resistance": np.float64(5e4),
+}
+
+
 def write_npz(path, **overrides):
-    data = {"t": T, "s": X - 0.12, "psi": field().T}
+    """A record laid out as the beam solver's beam.npz (stations in 'axial' and 's')."""
+    data = {"t": T, "s": X - 0.12, "axial": X, "psi": field().T, **CONSTANTS}
     data.update(overrides)
     data = {k: v for k, v in data.items() if v is not None}
     np.savez(path, **data)
@@ -50,8 +60,11 @@ def run(args, capsys):
 
 
 def test_tip_study(tmp_path, capsys):
-    npz = write_npz(tmp_path / "beam.npz")
-    code, out, err = run(["rank", str(npz), "--study", "tip", "--out", str(tmp_path / "o")], capsys)
+    npz = write_npz(tmp_path / "beam.npz", axial=None)
+    code, out, err = run(
+        ["rank", str(npz), "--study", "tip", "--out", str(tmp_path / "o"), "--clamp-x", "0.12"],
+        capsys,
+    )
     assert code == 0, err
     rows = read_csv(tmp_path / "o" / "ranking_tip.csv")
     assert len(rows) == 19 + 5  # coverages + Algorithm 1 + two baselines + two exact
@@ -65,12 +78,14 @@ def test_tip_study(tmp_path, capsys):
     assert choice["chosen"]["x1_m"] == pytest.approx(acc.algorithm1(X, field(), 0.7))
     assert choice["chosen"]["x2_m"] == pytest.approx(0.7)
     assert choice["period_s"] == pytest.approx(0.125, rel=1e-3)
-    # no constant in the file: all three from the paper defaults, and said so
-    assert choice["parameters_not_from_npz"] == ["theta", "capacitance_per_length", "resistance"]
+    # all three constants from the file, and said so
+    assert choice["parameters_not_from_npz"] == []
     assert choice["circuit"]["theta_N_m_per_V"] == pytest.approx(-5.016e-3)
     assert choice["circuit"]["capacitance_per_length_F_per_m"] == pytest.approx(2.6562e-4)
     assert choice["circuit"]["resistance_Ohm"] == 5e4
-    assert set(choice["circuit"]["source"].values()) == {"default (paper value)"}
+    assert set(choice["circuit"]["source"].values()) == {"npz"}
+    assert choice["input"]["x_source"] == "clamp_x + s"
+    assert choice["input"]["clamp_x_m"] == 0.12
     assert (tmp_path / "o" / "ranking_tip.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
         "choice_tip.json",
@@ -168,6 +183,26 @@ def test_bad_npz_exits_with_one_line_and_writes_nothing(tmp_path, capsys, overri
     code, out, err = run(["rank", str(npz), "--study", "tip", "--out", str(out_dir)], capsys)
     assert code == 1
     assert err.count("\n") == 1 and message in err and str(npz) in err
+    assert not out_dir.exists()
+
+
+def test_constants_and_clamp_found_nowhere_are_refused_by_name(tmp_path, capsys):
+    # acc reads no scene: what the npz lacks must come from the command line
+    npz = write_npz(tmp_path / "beam.npz", theta=None, resistance=None)
+    out_dir = tmp_path / "out"
+    code, _, err = run(["rank", str(npz), "--study", "tip", "--out", str(out_dir)], capsys)
+    assert code == 1 and err.count("\n") == 1
+    assert "theta (--theta)" in err and "resistance (--resistance)" in err
+    assert "capacitance" not in err
+    assert not out_dir.exists()
+    args = ["--theta=-5e-3", "--resistance", "5e4"]
+    code, _, err = run(["rank", str(npz), "--study", "tip", "--out", str(out_dir), *args], capsys)
+    assert code == 0, err
+    npz = write_npz(tmp_path / "s_only.npz", axial=None)
+    out_dir = tmp_path / "out2"
+    code, _, err = run(["rank", str(npz), "--study", "tip", "--out", str(out_dir)], capsys)
+    assert code == 1 and err.count("\n") == 1
+    assert "has no key 'axial'" in err and "--clamp-x" in err
     assert not out_dir.exists()
 
 
