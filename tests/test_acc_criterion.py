@@ -209,3 +209,23 @@ def test_dominant_shape_is_the_first_singular_vector(shape):
     got = acc.dominant_shape(x, Q)
     np.testing.assert_allclose(np.abs(got @ u), 1.0, rtol=1e-10)
     assert got[np.argmax(np.abs(got))] > 0
+
+
+def test_tip_profile_divides_by_the_range_not_by_the_span_to_the_last_station():
+    # Q(x, t) = x^2 sin(2 pi t), sampled at t = 1/4 where sin = 1: the averaged curvature
+    # of [x1, x2] is (x2^2 - x1^2) / (x2 - x1) = x1 + x2, whatever the last station is
+    x = np.linspace(0.12, 0.7, 59)
+    t = np.linspace(0.0, 1.0, 101)
+    Q = np.outer(x**2, np.sin(2 * np.pi * t))
+    for k in (28, 43):  # stations 0.40 and 0.55, short of the tip at 0.7
+        x2 = x[k]
+        x1, alpha = acc.tip_profile(x, Q, x2)
+        np.testing.assert_allclose(x1, x[:k])
+        np.testing.assert_allclose(alpha, x1 + x2, rtol=1e-12)
+        # the largest x1 + x2 has x1 on the station just below x2
+        assert acc.algorithm1(x, Q, x2) == pytest.approx(x2 - 0.01)
+    # an end between stations, interpolated linearly: x2 = 0.405 lies between 0.40 and
+    # 0.41, where the interpolated x^2 is (0.40^2 + 0.41^2) / 2 = 0.16405
+    x1, alpha = acc.tip_profile(x, Q, 0.405)
+    np.testing.assert_allclose(alpha, (0.16405 - x1**2) / (0.405 - x1), rtol=1e-9)
+
