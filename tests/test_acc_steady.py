@@ -124,3 +124,25 @@ def test_power_integral_with_unequal_steps():
     t = np.unique(np.concatenate([corners, rng.uniform(0.0, 1.0, 700)]))
     tri = a * (1.0 - 4.0 * np.abs((t / T) % 1.0 - 0.5))
     assert acc.mean_power(t, tri, 2.0, period=T) == pytest.approx(a**2 / 6.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "transient",
+    [
+        # a decaying beat: a second frequency that dies out on top of the limit cycle
+        lambda t: 1.5 * np.exp(-t / 0.2) * np.sin(2 * np.pi * 1.3 * t / 0.1),
+        # an overshoot that decays onto a smaller limit cycle
+        lambda t: 2.0 * np.exp(-t / 0.2) * np.sin(2 * np.pi * t / 0.1),
+    ],
+)
+def test_steady_peak_ignores_a_larger_transient(transient):
+    # limit cycle sin(2 pi t / T), T = 0.1 s, amplitude 1 (a sample sits on every crest:
+    # 200 samples a period); the transient's peak is 2-3 times larger
+    t = np.arange(0.0, 3.0, 5e-4)
+    phi = np.sin(2 * np.pi * t / 0.1) + transient(t)
+    assert np.max(np.abs(phi)) > 2.0
+    assert acc.steady_peak(t, phi, rtol=1e-3) == pytest.approx(1.0, rel=2e-3)
+    # mean of sin^2 over whole periods is 1/2
+    assert acc.mean_power(t, phi, 10.0, rtol=1e-3) == pytest.approx(0.5 / 10.0, rel=4e-3)
+    sm = acc.steady_metrics(t, phi, rtol=1e-3)
+    assert sm.peak[0] == pytest.approx(1.0, rel=2e-3) and sm.start[0] > 1.0
