@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .fluid import Fluid
 
@@ -122,12 +122,13 @@ class Circuit(Section):
         description="two_way: the piezoelectric moment acts on the beam; one_way: it does not",
     )
 
-    @model_validator(mode="after")
-    def _ordered(self) -> Circuit:
-        x1, x2 = self.electrode
-        if not x1 < x2:
-            raise ValueError(f"electrode ends must satisfy x1 < x2, got x1={x1}, x2={x2}")
-        return self
+    @field_validator("electrode")
+    @classmethod
+    def _ordered(cls, electrode: tuple[float, float]) -> tuple[float, float]:
+        x1, x2 = electrode
+        if not x1 < x2:  # x1 == x2 too: an electrode of no length has C_p = 0
+            raise ValueError("ends must satisfy x1 < x2")
+        return electrode
 
 
 class BaseAcceleration(Section):

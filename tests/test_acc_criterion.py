@@ -229,3 +229,31 @@ def test_tip_profile_divides_by_the_range_not_by_the_span_to_the_last_station():
     x1, alpha = acc.tip_profile(x, Q, 0.405)
     np.testing.assert_allclose(alpha, (0.16405 - x1**2) / (0.405 - x1), rtol=1e-9)
 
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda x, Q, t: acc.averaged_curvature(x, Q, 0.4, 0.4), r"\[x1, x2\].*x1 < x2"),
+        (
+            lambda x, Q, t: acc.averaged_curvatures(x, Q, [[0.3, 0.5], [0.4, 0.4]]),
+            r"ranges\[1\]: needs x1 < x2",
+        ),
+        (lambda x, Q, t: acc.voltage(t, x, Q, 0.4, 0.4, -5e-3, 2.6e-4, 5e4), r"\[x1, x2\]"),
+        (
+            lambda x, Q, t: acc.voltages(t, x, Q, [[0.4, 0.4]], -5e-3, 2.6e-4, 5e4),
+            r"ranges\[0\]: needs x1 < x2",
+        ),
+        (
+            lambda x, Q, t: acc.optimal_resistance(t, x, Q, 0.4, 0.4, -5e-3, 2.6e-4),
+            r"\[x1, x2\].*x1 < x2",
+        ),
+        # C_p = c (x2 - x1) = 0 given directly
+        (lambda x, Q, t: acc.one_way_voltage(t, Q[0], -5e-3, 0.0, 5e4), "C_p: must be positive"),
+    ],
+)
+def test_an_electrode_of_no_length_is_refused_naming_the_argument(call, match):
+    x = np.linspace(0.12, 0.7, 59)
+    t = np.linspace(0.0, 1.0, 101)
+    Q = np.outer(x, np.sin(2 * np.pi * 5 * t))
+    with pytest.raises(ValueError, match=match):
+        call(x, Q, t)

@@ -24,7 +24,9 @@ def test_defaults_are_the_papers_flag():
             {"beam": {"layers": {"substrate": {"E": 1, "nu": 0.3, "rho": 1, "thickness": -1}}}},
             "beam.layers.substrate.thickness",
         ),
-        ({"circuit": {"electrode": [0.5, 0.3]}}, "circuit: electrode ends must satisfy x1 < x2"),
+        ({"circuit": {"electrode": [0.5, 0.3]}}, "circuit.electrode: ends must satisfy x1 < x2"),
+        # no length: C_p = c (x2 - x1) = 0 would leave the circuit without a capacitance
+        ({"circuit": {"electrode": [0.4, 0.4]}}, "circuit.electrode: ends must satisfy x1 < x2"),
         ({"circuit": {"electrode": [0.1, 0.5]}}, "circuit.electrode: [0.1, 0.5] lies outside"),
         ({"time": {"dt": float("nan"), "end": 1.0}}, "time.dt: Input should be a finite number"),
         ({"loads": {"base_acceleration": {"amplitude": 1, "frequency": 2}}}, "time:"),
@@ -122,3 +124,11 @@ def test_cli_takes_overrides(tmp_path):
         check=True,
     )
     assert yaml.safe_load(proc.stdout)["beam"]["elements"] == 12
+
+
+def test_an_electrode_of_no_length_given_by_override_is_refused(tmp_path):
+    path = tmp_path / "flag.yaml"
+    path.write_text("beam: {elements: 40}\n")
+    with pytest.raises(SceneError) as err:
+        load_scene(path, ["circuit.electrode=[0.4, 0.4]"])
+    assert err.value.problems == ["circuit.electrode: ends must satisfy x1 < x2 (got [0.4, 0.4])"]
