@@ -96,3 +96,49 @@ def test_cli_static_run_writes_the_load_path(tmp_path):
     # M = 2 pi EI / L rolls the beam up: psi grows linearly along it, 2 pi at the tip
     np.testing.assert_allclose(res["psi"][-1], 2 * np.pi * res["s"] / 0.58, rtol=1e-4, atol=1e-9)
     assert (out / "vtk/beam.pvd").exists()
+
+
+def _thick_cantilever_tip(scene, layers, theory, width=0.2, length=0.5, elements=200, P=1.0):
+    sc = scene(
+        beam={
+            "length": length,
+            "width": width,
+            "elements": elements,
+            "theory": theory,
+            "shear_correction": 5.0 / 6.0,
+            "layers": layers,
+        }
+    )
+    model = BeamModel(sc)
+    _, path, _ = solve_static(model, model.tip_load((0.0, P), 0.0), 1)
+    return path[-1][-2]
+
+
+@pytest.mark.parametrize("theory", ["linear", "geometrically_exact"])
+def test_thick_cantilever_has_the_timoshenko_shear_deflection(scene, theory):
+    # L / h = 0.5 / 0.1 = 5: the shear term is 3.2 % of the bending one, so a lost
+    # shear correction factor (GA = G A instead of k G A) moves the tip by 0.6 %
+    E, nu, b, h, L, P, k = 7.0e10, 0.35, 0.2, 0.1, 0.5, 1.0, 5.0 / 6.0
+    layer = {"E": E, "nu": nu, "rho": 2800.0, "thickness": h}
+    EI = E * b * h**3 / 12.0
+    GA = E / (2.0 * (1.0 + nu)) * b * h
+    bending, shear = P * L**3 / (3.0 * EI), P * L / (k * GA)
+    assert shear / bending == pytest.approx(0.0324, rel=1e-3)
+    tip = _thick_cantilever_tip(scene, {"substrate": layer, "piezo": None}, theory)
+    assert tip == pytest.approx(bending + shear, rel=2e-4)
+
+
+def test_thick_bimorph_has_the_laminate_timoshenko_deflection(scene):
+    # the paper's materials, every thickness scaled by 200: hS = 0.06, hP = 0.02 m,
+    # L / h = 0.5 / 0.1 = 5; each layer adds its own k G_i b h_i to GA
+    b, L, P, k = 0.2, 0.5, 1.0, 5.0 / 6.0
+    Es, nus, hS = 7.0e10, 0.35, 0.06
+    Ep, nup, hP = 6.6e10, 0.35, 0.02
+    piezo = {"E": Ep, "nu": nup, "rho": 7800.0, "thickness": hP, "e31": -12.54}
+    piezo["eps33"] = 1.3281e-8
+    layers = {"substrate": {"E": Es, "nu": nus, "rho": 2800.0, "thickness": hS}, "piezo": piezo}
+    zc = 0.5 * (hS + hP)  # piezo layer centre from the mid-plane
+    EI = Es * b * hS**3 / 12.0 + 2.0 * Ep * b * (hP**3 / 12.0 + hP * zc**2)
+    GA = Es / (2 * (1 + nus)) * b * hS + 2.0 * Ep / (2 * (1 + nup)) * b * hP
+    exact = P * L**3 / (3.0 * EI) + P * L / (k * GA)
+    assert _thick_cantilever_tip(scene, layers, "linear") == pytest.approx(exact, rel=2e-4)
