@@ -115,3 +115,28 @@ def test_short_and_open_circuit_limits(scene):
     assert abs(short - ref_short) < 0.01 * abs(ref_short)
     assert abs(opened - ref_open) < 0.01 * abs(ref_open)
     assert abs(opened) > 500 * abs(short)
+
+
+@pytest.mark.parametrize(
+    ("width", "electrode", "theta", "C_p"),
+    [
+        # paper sec. 4.1: e31 = -12.54 C/m^2, eps33 = 1.3281e-8 F/m, hS = 3e-4 m,
+        # hP = 1e-4 m; theta = e31 b (hS + hP), C_p = 2 b eps33 (x2 - x1) / hP:
+        # -12.54 * 1 * 4e-4 = -5.016e-3, 2 * 1 * 1.3281e-8 * 0.58 / 1e-4 = 1.540596e-4
+        (1.0, (0.12, 0.7), -5.016e-3, 1.540596e-4),
+        # -12.54 * 0.5 * 4e-4 = -2.508e-3, 2 * 0.5 * 1.3281e-8 * 0.3 / 1e-4 = 3.9843e-5
+        (0.5, (0.4, 0.7), -2.508e-3, 3.9843e-5),
+    ],
+)
+def test_circuit_constants_are_those_of_paper_eq6(scene, width, electrode, theta, C_p):
+    model = BeamModel(scene(beam={"width": width}, circuit={"electrode": list(electrode)}))
+    el = model.electrode
+    assert el.theta == pytest.approx(theta, rel=1e-12)
+    assert el.C_p == pytest.approx(C_p, rel=1e-12)
+    assert model.section.theta == pytest.approx(theta, rel=1e-12)  # what beam.npz stores
+    # the electrode operator takes psi(x2) - psi(x1): with psi = s along the beam it is
+    # the electrode length
+    assert (el.s1, el.s2) == pytest.approx((electrode[0] - 0.12, electrode[1] - 0.12))
+    d = np.zeros(model.n_dofs)
+    d[2::3] = model.s_nodes
+    assert el.b @ d == pytest.approx(electrode[1] - electrode[0], rel=1e-12)
