@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from scipy.sparse.linalg import splu
 
 from beam_solver import BeamModel, DynamicBeam, modes
 from beam_solver.initial import initial_displacement
@@ -50,3 +51,51 @@ def test_large_amplitude_free_vibration_stays_bounded(scene):
     assert energy.max() <= energy[0] * (1 + 1e-3)
     assert energy[-1] > 0.5 * energy[0]  # mode 1 is resolved: little numerical loss
     assert max(dyn.stats.history) < 15
+
+
+
+def _first_mode(model, iterations=30):
+    """Mode 1 of K0 d = w^2 M d on the free DOFs by inverse iteration.
+
+    Independent of the integrator, and tighter than a dense generalized eigensolve,
+    whose ill-conditioned M (rotary inertia 7e-8 kg m against 2.4 kg/m) leaves a
+    relative residual near 1e-3 in the lowest pair.
+    """
+    free = model.free
+    K = model.K0[free][:, free].tocsc()
+    M = model.M[free][:, free].tocsc()
+    lu = splu(K)
+    x = np.ones(free.size)
+    for _ in range(iterations):
+        x = lu.solve(M @ x)
+        x /= np.linalg.norm(x)
+    w2 = (x @ (K @ x)) / (x @ (M @ x))
+    assert np.linalg.norm(K @ x - w2 * (M @ x)) <= 1e-7 * np.linalg.norm(K @ x)
+    shape = np.zeros(model.n_dofs)
+    shape[free] = x
+    return np.sqrt(w2), shape
+
+
+@pytest.mark.parametrize("rho_inf", [1.0, 0.8, 0.5])
+def test_time_step_convergence_is_second_order(scene, rho_inf):
+    # linear beam released at rest from its discrete mode 1: the exact semi-discrete
+    # motion is d(t) = d0 cos(w1 t), so what is left is the integrator's error. It is
+    # taken at t = 1.25 T, where the phase error shows at first order (at whole periods
+    # cos is stationary there and the error would look like fourth order)
+    model = BeamModel(scene(beam={"elements": 6, "theory": "linear"}))
+    w1, shape = _first_mode(model)
+    period = 2.0 * np.pi / w1
+    d0 = 1e-3 * shape / abs(shape[-2])
+    zero = np.zeros(model.n_dofs)
+    errors = []
+    for steps_per_period in (16, 32, 64, 128):
+        dyn = DynamicBeam(model, rho_inf, tolerance=1e-10, max_iterations=30)
+        dyn.start(0.0, d0, zero, zero)
+        dt = period / steps_per_period
+        for _ in range(5 * steps_per_period // 4):
+            dyn.advance(dt, zero)
+        assert dyn.state.t == pytest.approx(1.25 * period, rel=1e-12)
+        exact = d0 * np.cos(w1 * dyn.state.t)
+        errors.append(np.linalg.norm(dyn.state.d - exact) / np.linalg.norm(d0))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all((orders > 1.8) & (orders < 2.2)), (errors, orders)
