@@ -191,10 +191,12 @@ def test_killed_study_resumes_from_its_checkpoint(tmp_path):
     resumed = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
     assert resumed["resumed_from"] is not None and resumed["resumed_from"] >= 0.5
     clean = tmp_path / "clean"
+    scene = tmp_path / "results/smoke/slow/scene.json"
     subprocess.run(
-        [sys.executable, "-m", "beam_solver", "fsi", str(tmp_path / "results/smoke/slow/scene.json"),
-         "--out", str(clean), "--quiet"], check=True, capture_output=True,
-    )  # fmt: skip
+        [sys.executable, "-m", "beam_solver", "fsi", str(scene), "--out", str(clean), "--quiet"],
+        check=True,
+        capture_output=True,
+    )
     whole = json.loads((clean / "summary.json").read_text())
     assert resumed["end_time"] == pytest.approx(whole["end_time"])
     for key in ("tip_amplitude_m", "voltage_peak_V", "frequency_hz"):

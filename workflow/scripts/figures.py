@@ -44,7 +44,7 @@ def snapshots_figure(rec, summary, path):
     k, T = last_period(t, summary)
     fig, ax = plt.subplots(figsize=(8, 3.6), constrained_layout=True)
     colours = plt.cm.viridis(np.linspace(0, 1, 9))
-    for c, i in zip(colours, np.linspace(k[0], k[-1], 9).astype(int)):
+    for c, i in zip(colours, np.linspace(k[0], k[-1], 9).astype(int), strict=True):
         ax.plot(rec["x"][i], rec["z"][i], color=c, lw=1.5, label=f"{(t[i] - t[k[0]]) / T:.2f} T")
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")

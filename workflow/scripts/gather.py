@@ -67,7 +67,11 @@ def summary_rows(conditions, study, study_dir):
     return out
 
 
-def robust_design(conditions, study_dir, stations=30, loads=np.logspace(1, 8, 29)):
+#: loads of the robust design's search, Ohm
+LOADS = np.logspace(1, 8, 29)
+
+
+def robust_design(conditions, study_dir, stations=30, loads=LOADS):
     """The range and load with the largest worst-case (and mean) one-way power over all
     conditions, among all pairs of ``stations`` equally spaced stations; and what each
     condition loses against its own best on the same grid."""
@@ -84,7 +88,7 @@ def robust_design(conditions, study_dir, stations=30, loads=np.logspace(1, 8, 29
     ranges = np.repeat(pairs, nl, axis=0)
     R = np.tile(loads, nr)
     power = np.full((len(conditions), nr * nl), np.nan)
-    for k, (cond, rec) in enumerate(records.items()):
+    for k, rec in enumerate(records.values()):
         phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R)
         try:
             m = steady_metrics(rec.t, phi, R)

@@ -67,8 +67,9 @@ def cost_rows(study_dir, conditions):
                 fmt(jobs.get("fsi", jobs.get("beam")), ".0f"),
                 fmt(sum(v for k, v in jobs.items() if k.startswith("range_")), ".0f"),
                 fmt(s.get("end_time"), ".3f"),
-                fmt(s.get("lco", {}).get("steady_periods"), "d") if s.get("lco", {}).get(
-                    "reached") else "-",
+                fmt(s.get("lco", {}).get("steady_periods"), "d")
+                if s.get("lco", {}).get("reached")
+                else "-",
                 fmt(c.get("iterations_mean"), ".2f"),
                 fmt(c.get("outer_correctors_mean"), ".2f"),
                 " / ".join(f"{100 * p / total:.0f}" for p in parts) if c else "-",
@@ -94,12 +95,18 @@ def main():
     study_dir = results / args.name
     logs = Path(args.logs) / args.name
     out = results / "report.md"
-    done = [c for c in args.conditions if all(
-        (study_dir / c / f"acc/{s}/choice_{s}.json").exists() for s in args.studies)]
+    done = [
+        c
+        for c in args.conditions
+        if all((study_dir / c / f"acc/{s}/choice_{s}.json").exists() for s in args.studies)
+    ]
     failed = [c for c in args.conditions if c not in done]
     L = [f"# peh-acc: study `{args.name}`", ""]
-    L += [f"{len(done)} of {len(args.conditions)} conditions complete."
-          + (f" Failed or missing: {', '.join(failed)}." if failed else ""), ""]
+    L += [
+        f"{len(done)} of {len(args.conditions)} conditions complete."
+        + (f" Failed or missing: {', '.join(failed)}." if failed else ""),
+        "",
+    ]
     for study in args.studies:
         path = study_dir / f"summary_{study}.csv"
         rows = read_csv(path) if path.exists() else None
@@ -108,19 +115,39 @@ def main():
             L += ["(no summary: the study's gather did not run; see the failures below)", ""]
         else:
             two = any(r.get("acc_two_way_V") for r in rows)
-            head = ["condition", "f (Hz)", "tip amp. (m)", "ACC range (m)", "ACC V",
-                    "best range (m)", "best V", "exact optimum (m)", "exact V", "ACC / best",
-                    "ACC optimal R (Ohm)"] + (["ACC two-way V", "best two-way V"] if two else [])
+            head = [
+                "condition",
+                "f (Hz)",
+                "tip amp. (m)",
+                "ACC range (m)",
+                "ACC V",
+                "best range (m)",
+                "best V",
+                "exact optimum (m)",
+                "exact V",
+                "ACC / best",
+                "ACC optimal R (Ohm)",
+            ] + (["ACC two-way V", "best two-way V"] if two else [])
             body = []
             for r in rows:
-                line = [r["condition"], fmt(r["frequency_Hz"], ".2f"),
-                        fmt(r["tip_amplitude_m"], ".3f"), rng(r["acc_x1_m"], r["acc_x2_m"]),
-                        fmt(r["acc_peak_V"], ".3g"), rng(r["best_x1_m"], r["best_x2_m"]),
-                        fmt(r["best_peak_V"], ".3g"), rng(r["exact_x1_m"], r["exact_x2_m"]),
-                        fmt(r["exact_peak_V"], ".3g"), fmt(r["acc_over_best"], ".3f"),
-                        fmt(r.get("acc_optimal_R_Ohm"), ".3g")]
+                line = [
+                    r["condition"],
+                    fmt(r["frequency_Hz"], ".2f"),
+                    fmt(r["tip_amplitude_m"], ".3f"),
+                    rng(r["acc_x1_m"], r["acc_x2_m"]),
+                    fmt(r["acc_peak_V"], ".3g"),
+                    rng(r["best_x1_m"], r["best_x2_m"]),
+                    fmt(r["best_peak_V"], ".3g"),
+                    rng(r["exact_x1_m"], r["exact_x2_m"]),
+                    fmt(r["exact_peak_V"], ".3g"),
+                    fmt(r["acc_over_best"], ".3f"),
+                    fmt(r.get("acc_optimal_R_Ohm"), ".3g"),
+                ]
                 if two:
-                    line += [fmt(r.get("acc_two_way_V"), ".3g"), fmt(r.get("best_two_way_V"), ".3g")]
+                    line += [
+                        fmt(r.get("acc_two_way_V"), ".3g"),
+                        fmt(r.get("best_two_way_V"), ".3g"),
+                    ]
                 body.append(line)
             L += table(head, body)
         robust = study_dir / "robust.csv"
@@ -131,11 +158,24 @@ def main():
                 g = [r for r in rr if r["goal"] == goal]
                 if not g:
                     continue
-                L += [f"Best {goal.replace('_', '-')} power: electrode "
-                      f"{rng(g[0]['x1_m'], g[0]['x2_m'])} m with R = {fmt(g[0]['R_Ohm'], '.3g')} Ohm.", ""]
-                L += table(["condition", "power (W)", "own best (W)", "loss (%)"],
-                           [[r["condition"], fmt(r["power_W"], ".3g"), fmt(r["own_best_W"], ".3g"),
-                             fmt(r["loss_percent"], ".1f")] for r in g])
+                L += [
+                    f"Best {goal.replace('_', '-')} power: electrode "
+                    f"{rng(g[0]['x1_m'], g[0]['x2_m'])} m with "
+                    f"R = {fmt(g[0]['R_Ohm'], '.3g')} Ohm.",
+                    "",
+                ]
+                L += table(
+                    ["condition", "power (W)", "own best (W)", "loss (%)"],
+                    [
+                        [
+                            r["condition"],
+                            fmt(r["power_W"], ".3g"),
+                            fmt(r["own_best_W"], ".3g"),
+                            fmt(r["loss_percent"], ".1f"),
+                        ]
+                        for r in g
+                    ],
+                )
     L += ["## Conditions", ""]
     for c in done:
         d = study_dir / c
@@ -146,13 +186,25 @@ def main():
             if (d / f"figures/{pic}.png").exists():
                 L += [f"![{pic}]({args.name}/{c}/figures/{pic}.png)", ""]
     L += ["## Cost", ""]
-    L += table(["condition", "full run (s)", "range runs (s)", "simulated to (s)",
-                "steady periods", "iterations / step", "correctors / step",
-                "fluid / beam / exchange (%)"], cost_rows(study_dir, args.conditions))
+    L += table(
+        [
+            "condition",
+            "full run (s)",
+            "range runs (s)",
+            "simulated to (s)",
+            "steady periods",
+            "iterations / step",
+            "correctors / step",
+            "fluid / beam / exchange (%)",
+        ],
+        cost_rows(study_dir, args.conditions),
+    )
     if failed:
         L += ["## Failed conditions", ""]
-        L += table(["condition", "reason (end of its log)"],
-                   [[c, failure(logs, c).replace("|", "/")] for c in failed])
+        L += table(
+            ["condition", "reason (end of its log)"],
+            [[c, failure(logs, c).replace("|", "/")] for c in failed],
+        )
     tmp = out.with_suffix(".md.partial")
     tmp.write_text("\n".join(L) + "\n")
     tmp.replace(out)
