@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -158,3 +159,22 @@ def test_atomic_write_replaces(tmp_path):
     atomic_write(p, "a")
     atomic_write(p, "b")
     assert p.read_text() == "b" and sorted(x.name for x in tmp_path.iterdir()) == ["x"]
+
+
+def test_patch_sample_reader_matches_pyvista():
+    """The wall shear stress sample (written by OpenFOAM's surfaces function object on
+    the 15 m/s flag) read by our reader and by pyvista: same centres, areas, stress."""
+    import pyvista as pv
+
+    from openfoam_cases.traction import read_patch_sample
+
+    path = Path(__file__).parent / "data/wall_shear_flapTop.vtp"
+    centres, area, tau = read_patch_sample(path)
+    surf = pv.read(path)
+    ref_area = surf.compute_cell_sizes(length=False, area=True, volume=False)["Area"]
+    assert centres.shape == (surf.n_cells, 3)
+    np.testing.assert_allclose(centres, surf.cell_centers().points, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(area, ref_area, rtol=1e-9)
+    np.testing.assert_allclose(tau, surf.cell_data["wallShearStress"], rtol=1e-12)
+    # the faces are 1 cm deep and tile the flap: 0.58 m long in all, give or take its bend
+    assert 0.99e-2 * 0.58 < area.sum() < 1.1e-2 * 0.58
