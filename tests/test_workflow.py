@@ -201,3 +201,10 @@ def test_killed_study_resumes_from_its_checkpoint(tmp_path):
     assert resumed["end_time"] == pytest.approx(whole["end_time"])
     for key in ("tip_amplitude_m", "voltage_peak_V", "frequency_hz"):
         assert resumed["lco"][key] == pytest.approx(whole["lco"][key], rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["config.yaml", "smoke.yaml"])
+def test_snakemake_lint_is_clean(name, tmp_path):
+    proc = _snakemake("--lint", "--configfile", str(ROOT / "config" / name), cwd=tmp_path)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "Congratulations" in out, out[-3000:]

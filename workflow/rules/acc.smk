@@ -27,6 +27,8 @@ rule acc_rank:
         f"logs/{NAME}/{{condition}}/acc_{{study}}.log",
     benchmark:
         f"{COND_DIR}/benchmarks/acc_{{study}}.tsv"
+    conda:
+        "../envs/peh-acc.yaml"
     shell:
         "python -m acc rank {input} --study {wildcards.study} --out {params.out} "
         "{params.options} > {log} 2>&1 || {{ tail -n 5 {log} >&2; exit 1; }}"
@@ -41,5 +43,7 @@ rule two_way_ranges:
         f"{COND_DIR}/acc/{{study}}/two_way_{{study}}.csv",
     log:
         f"logs/{NAME}/{{condition}}/two_way_{{study}}.log",
+    conda:
+        "../envs/peh-acc.yaml"
     script:
         "../scripts/two_way_table.py"

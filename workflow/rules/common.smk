@@ -106,6 +106,20 @@ def range_summaries(wildcards):
     ]
 
 
+def two_way_tables(wildcards):
+    return [
+        f"{STUDY_DIR}/{c}/acc/{wildcards.study}/two_way_{wildcards.study}.csv"
+        for c in CONDITIONS
+        if range_names(c, wildcards.study)
+    ]
+
+
+REPORT_ARGS = (
+    f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} "
+    f"--conditions {' '.join(CONDITIONS)}"
+)
+
+
 def final_targets():
     return [f"{RESULTS}/report.md"]
 

@@ -13,7 +13,7 @@ rule warm_range:
     output:
         summary=f"{COND_DIR}/ranges/{{study}}/{{range}}/summary.json",
     params:
-        source_dir=f"{COND_DIR}/fsi",
+        source_dir=lambda wildcards, input: str(Path(input.source).parent),
         coverages=config["coverages"],
         x_mid=config["x_mid"],
         length=config["electrode_length"],
@@ -22,5 +22,7 @@ rule warm_range:
         f"logs/{NAME}/{{condition}}/range_{{study}}_{{range}}.log",
     benchmark:
         f"{COND_DIR}/benchmarks/range_{{study}}_{{range}}.tsv"
+    conda:
+        "../envs/peh-acc.yaml"
     script:
         "../scripts/warm_range.py"

@@ -17,6 +17,8 @@ rule fsi:
         f"logs/{NAME}/{{condition}}/fsi.log",
     benchmark:
         f"{COND_DIR}/benchmarks/fsi.tsv"
+    conda:
+        "../envs/peh-acc.yaml"
     shell:
         "python -m beam_solver fsi {input.scene} --out {params.run_dir} --restart-changed "
         "--quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
@@ -33,6 +35,8 @@ rule beam:
         f"logs/{NAME}/{{condition}}/beam.log",
     benchmark:
         f"{COND_DIR}/benchmarks/beam.tsv"
+    conda:
+        "../envs/peh-acc.yaml"
     shell:
         "python -m beam_solver run {input.scene} --out $(dirname {output.npz}) --quiet "
         "> {log} 2>&1 || {{ tail -n 25 {log} >&2; exit 1; }}"

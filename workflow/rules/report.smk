@@ -30,22 +30,16 @@ rule figures:
         ),
     log:
         f"logs/{NAME}/{{condition}}/figures.log",
+    conda:
+        "../envs/peh-acc.yaml"
     script:
         "../scripts/figures.py"
-
-
-def _two_way_tables(wildcards):
-    return [
-        f"{STUDY_DIR}/{c}/acc/{wildcards.study}/two_way_{wildcards.study}.csv"
-        for c in CONDITIONS
-        if range_names(c, wildcards.study)
-    ]
 
 
 rule gather:
     input:
         choices=expand(f"{COND_DIR}/acc/{{{{study}}}}/choice_{{{{study}}}}.json", condition=CONDITIONS),
-        two_way=_two_way_tables,
+        two_way=two_way_tables,
     output:
         summary=report(
             f"{STUDY_DIR}/summary_{{study}}.csv",
@@ -55,9 +49,11 @@ rule gather:
         ),
     params:
         conditions=list(CONDITIONS),
-        study_dir=STUDY_DIR,
+        study_dir=lambda wildcards, output: str(Path(output[0]).parent),
     log:
         f"logs/{NAME}/gather_{{study}}.log",
+    conda:
+        "../envs/peh-acc.yaml"
     script:
         "../scripts/gather.py"
 
@@ -74,17 +70,13 @@ rule robust:
         ),
     params:
         conditions=list(CONDITIONS),
-        study_dir=STUDY_DIR,
+        study_dir=lambda wildcards, output: str(Path(output[0]).parent),
     log:
         f"logs/{NAME}/robust.log",
+    conda:
+        "../envs/peh-acc.yaml"
     script:
         "../scripts/gather.py"
-
-
-REPORT_ARGS = (
-    f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} "
-    f"--conditions {' '.join(CONDITIONS)}"
-)
 
 
 rule report:
@@ -94,7 +86,12 @@ rule report:
         figures=expand(f"{COND_DIR}/figures/psi.png", condition=CONDITIONS),
     output:
         f"{RESULTS}/report.md",
+    params:
+        script=f"{workflow.basedir}/workflow/scripts/report_md.py",
+        args=REPORT_ARGS,
     log:
         "logs/report.log",
+    conda:
+        "../envs/peh-acc.yaml"
     shell:
-        "python {workflow.basedir}/workflow/scripts/report_md.py {REPORT_ARGS} > {log} 2>&1"
+        "python {params.script} {params.args} > {log} 2>&1"

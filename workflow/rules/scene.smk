@@ -12,5 +12,7 @@ rule check_scene:
         sets=lambda wildcards: set_args(wildcards.condition),
     log:
         f"logs/{NAME}/{{condition}}/check_scene.log",
+    conda:
+        "../envs/peh-acc.yaml"
     shell:
         "python -m peh_scene check {input} {params.sets} > {output} 2> {log}"
