@@ -2,6 +2,7 @@
 coupled fluid job, a rerun of one changed condition only, refused configurations, the
 SLURM profile, and a killed study resumed from its checkpoints (slow)."""
 
+import base64
 import json
 import os
 import re
@@ -145,6 +146,31 @@ def test_smoke_study_runs_end_to_end_with_a_coupled_fluid_job(tmp_path):
         assert (tmp_path / "results" / png).stat().st_size > 1000, png
     again = _snakemake("-n", "--configfile", str(ROOT / "config/smoke.yaml"), cwd=tmp_path)
     assert "Nothing to be done" in again.stdout + again.stderr
+    _check_html_report(tmp_path)
+
+
+def _check_html_report(tmp_path):
+    """Snakemake's own report: built, every figure embedded, and its page renders in a
+    real browser (headless Chromium, when installed) with the result categories."""
+    html = tmp_path / "results/report.html"
+    proc = _snakemake(
+        "--configfile", str(ROOT / "config/smoke.yaml"), "--report", str(html), cwd=tmp_path
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    text = html.read_text()
+    for png in (tmp_path / "results/smoke").rglob("*.png"):
+        assert base64.b64encode(png.read_bytes())[:400].decode() in text, png
+    browser = shutil.which("chromium")
+    if browser is None:
+        return
+    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+             "--disable-background-networking", "--disable-component-update", "--disable-sync",
+             f"--user-data-dir={tmp_path / 'chromium'}", "--virtual-time-budget=10000"]  # fmt: skip
+    dom = subprocess.run(
+        [browser, *flags, "--dump-dom", html.as_uri()], capture_output=True, text=True, timeout=120
+    ).stdout
+    for category in ("Electrode ranking", "Limit cycle", "Summary"):
+        assert category in dom, category
 
 
 def _pimple_foams(under: Path) -> list[int]:
