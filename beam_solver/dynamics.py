@@ -34,6 +34,10 @@ from .model import BeamModel
 __all__ = ["BeamState", "DynamicBeam", "NewtonError", "StepStats"]
 
 
+#: a step whose Newton fails is halved at most this many times (down to dt / 16)
+MAX_CUTS = 4
+
+
 class NewtonError(RuntimeError):
     """Newton's method did not converge; the message says where and what to try."""
 
@@ -67,6 +71,7 @@ class BeamState:
 @dataclass
 class StepStats:
     steps: int = 0
+    step_cuts: int = 0  # steps (or parts) solved in two halves after Newton failed
     newton_iterations: int = 0
     seconds_assembly: float = 0.0
     seconds_solve: float = 0.0
@@ -192,12 +197,49 @@ class DynamicBeam:
         Always starts from the committed state, so it may be called again (a new
         coupling iteration) with another load. ``guess`` is an optional start for
         the displacements (e.g. the previous coupling iteration's result).
+
+        When Newton fails the step is cut in two halves (the load linear in between),
+        down to dt / 2**MAX_CUTS; the trial is the state after the last part. At large
+        rotation the tangent of the rotation DOFs is nearly singular: their inertia
+        (rhoI = 7e-8 kg m) adds almost nothing to it, so a full step from the last state
+        can throw Newton far off (seen: a first increment of twice the beam length).
         """
         s0 = self._require_state()
+        g1 = np.asarray(g1, dtype=float)
+        try:
+            self._trial = self._newton(s0, dt, g1, guess)
+        except NewtonError:
+            self._trial = self._cut(s0, dt, g1, MAX_CUTS)
+        return self._trial
+
+    def _cut(self, s0: BeamState, dt: float, g1: np.ndarray, cuts: int) -> BeamState:
+        """The step from s0 over dt in two halves, each cut again while Newton fails."""
+        if cuts == 0:
+            return self._newton(s0, dt, g1, None)  # raises with the reason
+        self.stats.step_cuts += 1
+        g_mid = 0.5 * (s0.g + g1)
+        half = []
+        start = s0
+        for g in (g_mid, g1):
+            try:
+                part = self._newton(start, 0.5 * dt, g, None)
+            except NewtonError:
+                part = self._cut(start, 0.5 * dt, g, cuts - 1)
+            half.append(part)
+            start = part
+        last = half[-1]
+        return BeamState(
+            last.t, last.d, last.v, last.a, last.f, last.g, last.lam, last.phi, last.dphi,
+            s0.step + 1,
+        )  # fmt: skip
+
+    def _newton(
+        self, s0: BeamState, dt: float, g1: np.ndarray, guess: np.ndarray | None
+    ) -> BeamState:
+        """Newton's method for the step from ``s0`` over ``dt``; raises NewtonError."""
         m, sch = self.model, self.scheme
         am, af = sch.alpha_m, sch.alpha_f
         cm, cc, ck = sch.coefficients(dt)
-        g1 = np.asarray(g1, dtype=float)
         g_alpha = (1.0 - af) * g1 + af * s0.g
         # Newton starts from the last converged state, not from an extrapolation: the
         # shear-rotation modes of a thin laminate (rotary inertia 1e-7 kg m) reach MHz,
@@ -276,8 +318,7 @@ class DynamicBeam:
         phi1 = dphi1 = 0.0
         if self._circuit:
             phi1, dphi1 = sch.kinematics(dt, s0.lam, s0.phi, s0.dphi, lam1)
-        self._trial = BeamState(s0.t + dt, d1, v1, a1, f1, g1, lam1, phi1, dphi1, s0.step + 1)
-        return self._trial
+        return BeamState(s0.t + dt, d1, v1, a1, f1, g1, lam1, phi1, dphi1, s0.step + 1)
 
     # ----------------------------------------------------------- diagnostics
     def energy(self, state: BeamState | None = None) -> dict[str, float]:

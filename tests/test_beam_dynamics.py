@@ -9,8 +9,10 @@ from beam_solver.initial import initial_displacement
 from peh_scene import Initial
 
 
-def _free_vibration(scene, elements, rho_inf, tip, periods, steps_per_period, theory=None):
-    beam = {"elements": elements}
+def _free_vibration(
+    scene, elements, rho_inf, tip, periods, steps_per_period, theory=None, **beam_fields
+):
+    beam = {"elements": elements, **beam_fields}
     if theory:
         beam["theory"] = theory
     model = BeamModel(scene(beam=beam))
@@ -51,6 +53,18 @@ def test_large_amplitude_free_vibration_stays_bounded(scene):
     assert energy.max() <= energy[0] * (1 + 1e-3)
     assert energy[-1] > 0.5 * energy[0]  # mode 1 is resolved: little numerical loss
     assert max(dyn.stats.history) < 15
+
+
+def test_large_amplitude_free_vibration_with_another_shear_factor(scene):
+    """The run above with shear correction 0.9: a full step's Newton fails near t = 1.37 s
+    (first increment twice the beam length: the rotation DOFs' tangent is nearly singular
+    at large rotation), and the step is cut in halves instead of stopping the run."""
+    energy, tip_rot, dyn = _free_vibration(scene, 12, 0.8, 0.4, 100, 40, shear_correction=0.9)
+    assert tip_rot[0] > 1.0
+    assert np.all(np.isfinite(energy))
+    assert energy.max() <= energy[0] * (1 + 1e-3)
+    assert energy[-1] > 0.5 * energy[0]
+    assert dyn.stats.step_cuts >= 1  # the cut was needed, and it carried the run through
 
 
 
