@@ -220,10 +220,19 @@ class FluidRun:
         self._finalizer: weakref.finalize | None = None
         self._points = self.case.rest_points()
         self.traction = (
-            TractionSampler(self.case.path, m.beam_patches, m.density)
+            TractionSampler(
+                self.case.path, m.beam_patches, m.density, keep_every=self._write_interval()
+            )
             if m.viscous_traction
             else None
         )
+
+    def _write_interval(self) -> float | None:
+        """The case's field write interval, s (None unless it writes by run time)."""
+        with FoamFile(self.case.path / "system/controlDict") as f:
+            if str(f.get("writeControl", "")) not in ("runTime", "adjustableRunTime"):
+                return None
+            return float(f["writeInterval"])
 
     # -- life cycle -------------------------------------------------------------------
     def __enter__(self) -> FluidRun:

@@ -21,7 +21,13 @@ import numpy as np
 
 from .foam import time_directories
 
-__all__ = ["traction_functions", "TractionSampler", "SAMPLER"]
+__all__ = [
+    "traction_functions",
+    "TractionSampler",
+    "SAMPLER",
+    "read_patch_sample",
+    "discard_samples_after",
+]
 
 #: Name of the sampling function object (its output is postProcessing/<SAMPLER>/<time>/).
 SAMPLER = "beamShearSample"
@@ -98,7 +104,10 @@ class TractionSampler:
     rho : fluid density, kg/m^3
     """
 
-    def __init__(self, case_path: Path, patches: list[str], rho: float):
+    def __init__(
+        self, case_path: Path, patches: list[str], rho: float, keep_every: float | None = None
+    ):
+        self.keep_every = keep_every
         self.root = Path(case_path) / "postProcessing" / SAMPLER
         self.patches = list(patches)
         self.rho = rho
@@ -112,9 +121,18 @@ class TractionSampler:
         if not self.root.is_dir():
             return None
         times = time_directories(self.root)
-        for _, older in times[:-1]:
-            shutil.rmtree(older, ignore_errors=True)
+        for t, older in times[:-1]:
+            if not self._kept(t):
+                shutil.rmtree(older, ignore_errors=True)
         return times[-1][1] if times else None
+
+    def _kept(self, t: float) -> bool:
+        """Samples at the field write times stay: a run resumed (or warm-started) there
+        needs the sample of the step it resumes after."""
+        if not self.keep_every:
+            return False
+        k = round(t / self.keep_every)
+        return k >= 1 and abs(t - k * self.keep_every) <= 1e-6 * self.keep_every
 
     def update(self) -> None:
         """Read the latest sampled step (call at a new time step)."""
@@ -152,3 +170,13 @@ class TractionSampler:
         d2 = ((centres[:, None, :] - points[None, :, :]) ** 2).sum(axis=2)
         np.add.at(out, d2.argmin(axis=1), forces)
         return out
+
+
+def discard_samples_after(case_path: Path, t: float, tol: float) -> None:
+    """Remove the wall shear stress samples after ``t`` (a run resumed at ``t`` must read
+    the sample of ``t``, not those a stopped run wrote beyond it)."""
+    root = Path(case_path) / "postProcessing" / SAMPLER
+    if root.is_dir():
+        for ts, d in time_directories(root):
+            if ts > t + tol:
+                shutil.rmtree(d, ignore_errors=True)

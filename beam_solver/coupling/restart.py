@@ -156,6 +156,9 @@ def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
     for t, d in fluid.items():
         if chosen is None or t > chosen + tol:
             shutil.rmtree(d)
+    from openfoam_cases.traction import discard_samples_after
+
+    discard_samples_after(Path(run_dir) / "fluid", -1.0 if chosen is None else chosen, tol)
     if chosen is None:
         return None
     return _read(checkpoints[chosen])

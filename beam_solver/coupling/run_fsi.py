@@ -138,6 +138,7 @@ def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
     case at that time, its beam state. Everything but the circuit and the time section
     must be the source's scene. Returns (case, checkpoint, the source's scene)."""
     from openfoam_cases import FluidCase
+    from openfoam_cases.traction import SAMPLER
 
     from .restart import last_checkpoint
 
@@ -164,10 +165,20 @@ def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
     case_dir = out_dir / "fluid"
     keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
 
+    sampler = src_case / "postProcessing" / SAMPLER
+
     def ignore(folder, names):
-        if Path(folder) != src_case:
-            return []
-        return [n for n in names if n not in keep and not n.endswith(".json")]
+        # the case, the fields of the start time, and the wall shear stress sample of
+        # that step (the viscous load of the first step after it)
+        folder = Path(folder)
+        if folder == src_case:
+            return [n for n in names if n not in keep and n != "postProcessing"
+                    and not n.endswith(".json")]  # fmt: skip
+        if folder == src_case / "postProcessing":
+            return [n for n in names if n != SAMPLER]
+        if folder == sampler:
+            return [n for n in names if n != time_dir.name]
+        return []
 
     shutil.rmtree(case_dir, ignore_errors=True)
     shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
