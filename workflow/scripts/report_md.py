@@ -37,14 +37,19 @@ def rng(a, b):
     return f"[{fmt(a, '.3f')}, {fmt(b, '.3f')}]"
 
 
-def failure(logs, cond):
-    """Last lines of the failed job's log that say why."""
+def failure(logs, study_dir, cond):
+    """Why a condition is missing: its failed job's own words, or where it stopped."""
     for name in ("fsi.log", "beam.log", "check_scene.log"):
         log = logs / cond / name
-        if log.exists():
-            lines = [ln for ln in log.read_text().splitlines() if ln.strip()]
-            said = [ln for ln in lines if "rror" in ln or "diverge" in ln or "limit cycle" in ln]
-            return (said or lines or ["(empty log)"])[-1][:300]
+        lines = [ln for ln in log.read_text().splitlines() if ln.strip()] if log.exists() else []
+        said = [ln for ln in lines if "rror" in ln or "diverge" in ln or "limit cycle" in ln]
+        if said or lines:
+            return (said or lines)[-1][:300]
+    checkpoints = sorted(
+        float(p.stem) for p in (study_dir / cond / "fsi/checkpoints").glob("*.npz")
+    )
+    if checkpoints:
+        return f"stopped at t = {checkpoints[-1]:g} s (interrupted); the same command resumes there"
     return "not run"
 
 
@@ -203,7 +208,7 @@ def main():
         L += ["## Failed conditions", ""]
         L += table(
             ["condition", "reason (end of its log)"],
-            [[c, failure(logs, c).replace("|", "/")] for c in failed],
+            [[c, failure(logs, study_dir, c).replace("|", "/")] for c in failed],
         )
     tmp = out.with_suffix(".md.partial")
     tmp.write_text("\n".join(L) + "\n")

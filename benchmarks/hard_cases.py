@@ -1,0 +1,102 @@
+"""Hard coupled cases on the added-mass stand-in fluid: the table of outcomes.
+
+    python benchmarks/hard_cases.py --out benchmarks/measured/hard_cases
+
+Writes <out>.csv and <out>.json: case, outcome, steps, unconverged steps, mean coupling
+iterations, and for the long run the drift of amplitude and energy per period. The
+OpenFOAM cases of the same table (range ends, 20 m/s) are coupled runs; their rows come
+from their run summaries (--runs DIR...: worst mesh quality is not in a summary yet).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from hard_cases import run  # noqa: E402
+
+
+def _row(case, out, seconds, **extra):
+    return {
+        "case": case,
+        "outcome": "completed" if out.completed and out.unconverged == 0
+        else ("unconverged steps" if out.completed else out.reason),
+        "steps": out.steps,
+        "unconverged_steps": out.unconverged,
+        "iterations_mean": round(out.iterations_mean, 3),
+        "seconds": round(seconds, 2),
+        **extra,
+    }  # fmt: skip
+
+
+def _timed(**kw):
+    tic = time.perf_counter()
+    out = run(**kw)
+    return out, time.perf_counter() - tic
+
+
+def added_mass_rows():
+    rows = []
+    for ratio in (2.0, 5.0, 10.0):
+        for method, omega in (("iqn_ils", 0.1), ("aitken", 0.1), ("constant", 0.5),
+                              ("constant", 0.1), ("constant", 0.02)):  # fmt: skip
+            out, sec = _timed(ratio=ratio, method=method, omega=omega, periods=2.0)
+            rows.append(_row(f"added mass {ratio:g}: {method} omega0 {omega:g}", out, sec))
+    return rows
+
+
+def circuit_rows():
+    rows = []
+    for R in (10.0, 1e2, 1e3, 1e4, 5e4, 1e5, 1e6, 1e7):
+        out, sec = _timed(resistance=R, periods=3.0)
+        rows.append(_row(f"two-way circuit R {R:g} Ohm", out, sec,
+                         peak_voltage_V=float(np.abs(out.phi).max())))  # fmt: skip
+    return rows
+
+
+def long_run_row(periods=200):
+    """Base-driven at 0.8 of the wet mode-1 frequency: the forced response must stay
+    stationary (amplitude and energy per period) over ``periods`` periods."""
+    out, sec = _timed(base=(0.05, 0.8), periods=periods, steps_per_period=40)
+    T = 1.0 / (0.8 * out.f_wet)
+    k = np.floor((out.t - out.t[0]) / T).astype(int)
+    last = k.max()
+    amp = np.array([np.ptp(out.tip[k == i]) / 2 for i in range(last)])
+    en = np.array([out.energy[k == i].mean() for i in range(last)])
+    tail = slice(last // 2, last)  # after the start-up transient has decayed
+    fit_a = np.polyfit(np.arange(last)[tail], amp[tail] / amp[tail].mean(), 1)[0]
+    fit_e = np.polyfit(np.arange(last)[tail], en[tail] / en[tail].mean(), 1)[0]
+    return _row(f"long run: {periods} periods, base-driven", out, sec,
+                amplitude_drift_per_period=float(fit_a), energy_drift_per_period=float(fit_e),
+                amplitude_m=float(amp[tail].mean()))  # fmt: skip
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True, help="output path without extension")
+    ap.add_argument("--periods", type=int, default=200, help="periods of the long run")
+    args = ap.parse_args(argv)
+    rows = added_mass_rows() + circuit_rows() + [long_run_row(args.periods)]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    out.with_suffix(".json").write_text(json.dumps(rows, indent=2) + "\n")
+    for r in rows:
+        print(r)
+
+
+if __name__ == "__main__":
+    main()
