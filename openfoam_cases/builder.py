@@ -264,6 +264,7 @@ def write_controls(
         pimple["moveMeshOuterCorrectors"] = True
         for field in ("p", "U"):
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
+            pimple["residualControl"][field]["relTol"] = float(fluid.outer_relative_tolerance)
 
 
 #: fluid.mesh_motion -> OpenFOAM motion solver (both solve for cellDisplacement)

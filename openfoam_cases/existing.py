@@ -125,7 +125,10 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
         pimple["nOuterCorrectors"] = int(fluid.outer_correctors)
         pimple["moveMeshOuterCorrectors"] = True
         if "residualControl" not in pimple:
-            tol = {"tolerance": float(fluid.outer_tolerance), "relTol": 0}
+            tol = {
+                "tolerance": float(fluid.outer_tolerance),
+                "relTol": float(fluid.outer_relative_tolerance),
+            }
             pimple["residualControl"] = {"p": dict(tol), "U": dict(tol)}
     with FoamFieldFile(case / "0/U") as f:
         for name in beams:

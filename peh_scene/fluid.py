@@ -96,6 +96,12 @@ class Fluid(_Section):
     outer_tolerance: PositiveFloat = Field(
         default=1e-4, description="initial residual of U and p that ends the outer loop"
     )
+    outer_relative_tolerance: Annotated[float, Field(ge=0.0, lt=1.0)] = Field(
+        default=0.0,
+        description="PIMPLE's residualControl relTol for U and p: the outer loop also ends "
+        "once their initial residuals fell below this fraction of the ones after the step's "
+        "first outer corrector (0: outer_tolerance alone)",
+    )
     correctors: PositiveInt = Field(default=3, description="PIMPLE pressure correctors")
     non_orthogonal_correctors: Annotated[int, Field(ge=0)] = Field(
         default=1, description="non-orthogonal correctors"

@@ -1,0 +1,256 @@
+"""Mesh-motion candidates on the prescribed-motion test bed: mesh validity and PIMPLE cost.
+
+    python benchmarks/bench_mesh_motion.py --out benchmarks/measured/mesh_motion.json
+    python benchmarks/bench_mesh_motion.py --only sbr_rel0.05 --rotations 1.5
+
+Each candidate runs the channel's coarse mesh (4416 cells) with the beam following a
+standing wave of the given tip rotation (``TravellingWave.with_tip``: tip deflection
+``--deflection``, ``--frequency`` Hz, amplitude ramped in over half a period). The interface
+is held within each step (prescribed motion), so the outer correctors a step are what
+PIMPLE itself needs. Recorded per candidate and tip rotation: reached time, mean outer
+correctors a step (after the ramp too), largest continuity error, wall time, and checkMesh
+of every written time (worst non-orthogonality, skewness, wrongly oriented faces, smallest
+volume). Results are merged into the JSON (and CSV) by (candidate, rotation), so candidates
+can be run one invocation at a time. One OpenFOAM job at a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import platform
+import re
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from foamlib import FoamFile
+
+from openfoam_cases import TravellingWave, build_case, check_mesh, find_shim
+from openfoam_cases.prescribed import run_prescribed
+from openfoam_cases.run import FluidFailed
+from openfoam_cases.shim import build_shim
+from peh_scene import parse_scene
+
+PATCHES = ["flapTop", "flapBottom"]
+
+#: name -> scene fluid overrides (mesh_motion, diffusivity, outer_relative_tolerance)
+#: plus "dict": raw edits of constant/dynamicMeshDict for variants the scene does not offer
+CANDIDATES: dict[str, dict] = {
+    "laplacian_quadratic_invdist": {"solver": "displacementLaplacian",
+                                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "laplacian_uniform": {"solver": "displacementLaplacian", "diffusivity": ["uniform"]},
+    "laplacian_inverse_volume": {"solver": "displacementLaplacian",
+                                 "diffusivity": ["inverseVolume", PATCHES]},
+    "laplacian_exponential4_invdist": {
+        "solver": "displacementLaplacian",
+        "diffusivity": ["exponential", 4.0, "inverseDistance", PATCHES],
+    },
+    "laplacian_quadratic_invpointdist": {
+        "solver": "displacementLaplacian",
+        "diffusivity": ["quadratic", "inversePointDistance", PATCHES],
+    },
+    "laplacian_motion_directional": {
+        "solver": "displacementLaplacian",
+        "diffusivity": ["motionDirectional", 10.0],
+    },
+    "sbr_abs": {"solver": "displacementSBRStress",
+                "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "sbr_rel0.05": {"solver": "displacementSBRStress", "rel_tol": 0.05,
+                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "sbr_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
+                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "sbr_rel0.01": {"solver": "displacementSBRStress", "rel_tol": 0.01,
+                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "sbr_invdist_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
+                            "diffusivity": ["inverseDistance", PATCHES]},
+    "sbr_uniform_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
+                            "diffusivity": ["uniform"]},
+    "sbr_invvol_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
+                           "diffusivity": ["inverseVolume", PATCHES]},
+    "sbr_quadratic_invpointdist_rel0.02": {
+        "solver": "displacementSBRStress", "rel_tol": 0.02,
+        "diffusivity": ["quadratic", "inversePointDistance", PATCHES],
+    },
+    "sbr_exponential4_invdist_rel0.02": {
+        "solver": "displacementSBRStress", "rel_tol": 0.02,
+        "diffusivity": ["exponential", 4.0, "inverseDistance", PATCHES],
+    },
+    "laplacian_rel0.02": {"solver": "displacementLaplacian", "rel_tol": 0.02,
+                          "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+}
+
+_ORIENTED = re.compile(r"(\d+)\s+faces? (?:are )?incorrectly oriented")
+
+
+def configure(case: Path, spec: dict) -> None:
+    """Motion solver, diffusivity and the outer loop's relative tolerance of a built case."""
+    solver = spec["solver"]
+    with FoamFile(case / "constant/dynamicMeshDict") as f:
+        for key in [k for k in f if k.endswith("Coeffs")]:
+            del f[key]
+        f["solver"] = solver
+        d = spec["diffusivity"]
+        f[f"{solver}Coeffs"] = {"diffusivity": d[0] if len(d) == 1 else tuple(d)}
+    with FoamFile(case / "system/fvSolution") as f:
+        for field in ("p", "U"):
+            f["PIMPLE"]["residualControl"][field]["relTol"] = float(spec.get("rel_tol", 0.0))
+
+
+def wrongly_oriented(log: Path) -> int:
+    text = log.read_text(errors="replace")
+    return sum(int(m) for m in _ORIENTED.findall(text[text.rfind("Checking geometry..."):]))
+
+
+def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
+    scene = parse_scene(
+        {
+            "beam": {"elements": 40},
+            "time": {"end": args.end},
+            "fluid": {
+                **({"inlet_velocity": 1.0, "viscosity": 2.0} if args.mesh_only else {}),
+                "dt": args.dt,
+                "outer_correctors": args.outer,
+                "outer_tolerance": args.tolerance,
+                "write_interval": args.write_interval,
+            },
+        }
+    )
+    case_dir = root / f"{name}_{rotation:g}"
+    case = build_case(scene, case_dir, end_time=args.end, overwrite=True)
+    configure(case.path, spec)
+    ramp = 0.5 / args.frequency
+    wave = TravellingWave.with_tip(
+        0.58, args.deflection, rotation, frequency=args.frequency, ramp=ramp
+    )
+    row: dict = {
+        "candidate": name,
+        "solver": spec["solver"],
+        "diffusivity": " ".join(str(v) for v in spec["diffusivity"] if not isinstance(v, list)),
+        "rel_tol": float(spec.get("rel_tol", 0.0)),
+        "tip_rotation": rotation,
+        "tip_deflection": args.deflection,
+        "frequency": args.frequency,
+        "end": args.end,
+        "dt": args.dt,
+        "max_outer": args.outer,
+        "mesh_only": bool(args.mesh_only),
+        "outer_tolerance": scene.fluid.outer_tolerance,
+        "cells": case.manifest.cells,
+    }
+    tic = time.perf_counter()
+    try:
+        res = run_prescribed(case, wave, args.end, progress=False)
+        row.update(
+            completed=True,
+            reached=float(res.time[-1] + args.dt),
+            mean_outer=float(res.correctors.mean()),
+            mean_outer_after_ramp=float(res.correctors[res.time > ramp].mean()),
+            max_outer_seen=int(res.correctors.max()),
+            steps_at_max_outer=int((res.correctors >= args.outer).sum()),
+            steps=int(res.correctors.size),
+            max_continuity=float(res.max_continuity),
+            max_courant=float(res.max_courant),
+            max_tip_rise=float(np.abs(res.tip[:, 1] - 0.3).max()),
+        )
+    except FluidFailed as exc:
+        row.update(completed=False, error=str(exc).splitlines()[0][:300])
+        times = [float(p.name) for p in case.path.iterdir() if _is_time(p.name)]
+        row["reached"] = max(times, default=0.0)
+    row["wall_s"] = time.perf_counter() - tic
+    worst = {"non_ortho": 0.0, "skewness": 0.0, "oriented": 0, "min_volume": np.inf,
+             "failed_times": []}
+    for t in sorted((p.name for p in case.path.iterdir() if _is_time(p.name)), key=float):
+        if float(t) == 0.0:
+            continue
+        rep = check_mesh(case.path, t)
+        worst["non_ortho"] = max(worst["non_ortho"], rep.max_non_orthogonality)
+        worst["skewness"] = max(worst["skewness"], rep.max_skewness)
+        worst["oriented"] += wrongly_oriented(rep.log)
+        worst["min_volume"] = min(worst["min_volume"], rep.min_volume)
+        if not rep.ok:
+            worst["failed_times"].append(t)
+    row.update(
+        max_non_orthogonality=worst["non_ortho"],
+        max_skewness=worst["skewness"],
+        wrongly_oriented_faces=worst["oriented"],
+        min_volume=float(worst["min_volume"]),
+        checkmesh_failed_times=" ".join(worst["failed_times"]),
+        mesh_valid=bool(
+            worst["oriented"] == 0 and worst["non_ortho"] < 80.0 and worst["min_volume"] > 0
+        ),
+    )
+    if not args.keep and row["completed"]:
+        shutil.rmtree(case.path, ignore_errors=True)
+    return row
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="*", default=None, help="candidate names (default: all)")
+    ap.add_argument("--rotations", nargs="*", type=float, default=[1.5])
+    ap.add_argument("--deflection", type=float, default=0.2, help="tip deflection, m")
+    ap.add_argument("--frequency", type=float, default=10.0, help="Hz")
+    ap.add_argument("--end", type=float, default=0.13, help="s")
+    ap.add_argument("--dt", type=float, default=5e-4, help="s")
+    ap.add_argument("--outer", type=int, default=20, help="maximum outer correctors a step")
+    ap.add_argument(
+        "--tolerance", type=float, default=1e-6, help="outer loop's absolute tolerance (U, p)"
+    )
+    ap.add_argument("--write-interval", type=float, default=0.0125, help="s")
+    ap.add_argument("--work", type=Path, default=Path("/tmp/bench_mesh_motion"))
+    ap.add_argument(
+        "--mesh-only",
+        action="store_true",
+        help="the mesh motion alone: 1 outer corrector a step, inlet 1 m/s, viscosity 2 Pa s",
+    )
+    ap.add_argument("--keep", action="store_true", help="keep the cases")
+    ap.add_argument("--out", type=Path, default=Path("benchmarks/measured/mesh_motion.json"))
+    args = ap.parse_args(argv)
+    if args.mesh_only:
+        args.outer = 1
+    find_shim() or build_shim()
+    names = args.only or list(CANDIDATES)
+    unknown = [n for n in names if n not in CANDIDATES]
+    if unknown:
+        ap.error(f"unknown candidates {unknown}; known: {list(CANDIDATES)}")
+    args.work.mkdir(parents=True, exist_ok=True)
+    old = json.loads(args.out.read_text()) if args.out.exists() else {"runs": []}
+    runs = {(r["candidate"], r["tip_rotation"]): r for r in old["runs"]}
+    for name in names:
+        for rot in args.rotations:
+            row = run_one(name, CANDIDATES[name], rot, args, args.work)
+            print(json.dumps(row), flush=True)
+            runs[(name, rot)] = row
+            out = {
+                "machine": platform.node(),
+                "python": sys.version.split()[0],
+                "test_bed": "channel coarse, standing wave TravellingWave.with_tip, "
+                "interface held within each step",
+                "runs": sorted(runs.values(), key=lambda r: (r["candidate"], r["tip_rotation"])),
+            }
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+            args.out.write_text(json.dumps(out, indent=1) + "\n")
+            keys: list[str] = []
+            for r in out["runs"]:
+                keys += [k for k in r if k not in keys]
+            with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
+                w = csv.DictWriter(fh, fieldnames=keys)
+                w.writeheader()
+                w.writerows(out["runs"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
