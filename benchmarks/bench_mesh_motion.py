@@ -40,11 +40,15 @@ PATCHES = ["flapTop", "flapBottom"]
 #: name -> scene fluid overrides (mesh_motion, diffusivity, outer_relative_tolerance)
 #: plus "dict": raw edits of constant/dynamicMeshDict for variants the scene does not offer
 CANDIDATES: dict[str, dict] = {
-    "laplacian_quadratic_invdist": {"solver": "displacementLaplacian",
-                                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "laplacian_quadratic_invdist": {
+        "solver": "displacementLaplacian",
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
     "laplacian_uniform": {"solver": "displacementLaplacian", "diffusivity": ["uniform"]},
-    "laplacian_inverse_volume": {"solver": "displacementLaplacian",
-                                 "diffusivity": ["inverseVolume", PATCHES]},
+    "laplacian_inverse_volume": {
+        "solver": "displacementLaplacian",
+        "diffusivity": ["inverseVolume", PATCHES],
+    },
     "laplacian_exponential4_invdist": {
         "solver": "displacementLaplacian",
         "diffusivity": ["exponential", 4.0, "inverseDistance", PATCHES],
@@ -57,30 +61,55 @@ CANDIDATES: dict[str, dict] = {
         "solver": "displacementLaplacian",
         "diffusivity": ["motionDirectional", 10.0],
     },
-    "sbr_abs": {"solver": "displacementSBRStress",
-                "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
-    "sbr_rel0.05": {"solver": "displacementSBRStress", "rel_tol": 0.05,
-                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
-    "sbr_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
-                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
-    "sbr_rel0.01": {"solver": "displacementSBRStress", "rel_tol": 0.01,
-                    "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
-    "sbr_invdist_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
-                            "diffusivity": ["inverseDistance", PATCHES]},
-    "sbr_uniform_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
-                            "diffusivity": ["uniform"]},
-    "sbr_invvol_rel0.02": {"solver": "displacementSBRStress", "rel_tol": 0.02,
-                           "diffusivity": ["inverseVolume", PATCHES]},
+    "sbr_abs": {
+        "solver": "displacementSBRStress",
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
+    "sbr_rel0.05": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.05,
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
+    "sbr_rel0.02": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
+    "sbr_rel0.01": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.01,
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
+    "sbr_invdist_rel0.02": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
+        "diffusivity": ["inverseDistance", PATCHES],
+    },
+    "sbr_uniform_rel0.02": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
+        "diffusivity": ["uniform"],
+    },
+    "sbr_invvol_rel0.02": {
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
+        "diffusivity": ["inverseVolume", PATCHES],
+    },
     "sbr_quadratic_invpointdist_rel0.02": {
-        "solver": "displacementSBRStress", "rel_tol": 0.02,
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
         "diffusivity": ["quadratic", "inversePointDistance", PATCHES],
     },
     "sbr_exponential4_invdist_rel0.02": {
-        "solver": "displacementSBRStress", "rel_tol": 0.02,
+        "solver": "displacementSBRStress",
+        "rel_tol": 0.02,
         "diffusivity": ["exponential", 4.0, "inverseDistance", PATCHES],
     },
-    "laplacian_rel0.02": {"solver": "displacementLaplacian", "rel_tol": 0.02,
-                          "diffusivity": ["quadratic", "inverseDistance", PATCHES]},
+    "laplacian_rel0.02": {
+        "solver": "displacementLaplacian",
+        "rel_tol": 0.02,
+        "diffusivity": ["quadratic", "inverseDistance", PATCHES],
+    },
 }
 
 _ORIENTED = re.compile(r"(\d+)\s+faces? (?:are )?incorrectly oriented")
@@ -100,9 +129,31 @@ def configure(case: Path, spec: dict) -> None:
             f["PIMPLE"]["residualControl"][field]["relTol"] = float(spec.get("rel_tol", 0.0))
 
 
+def log_outer_loop(log: Path, ramp: float) -> dict:
+    """Reached time and outer correctors a step of a run that failed, from pimpleFoam's log."""
+    times, outer = [], []
+    t = 0.0
+    for line in log.read_text(errors="replace").splitlines():
+        if line.startswith("Time = "):
+            t = float(line.split()[2])
+            times.append(t)
+        elif line.startswith("PIMPLE: converged in"):
+            outer.append((t, int(line.split()[3])))
+        elif line.startswith("PIMPLE: not converged within"):
+            outer.append((t, int(line.split()[4])))
+    k = np.array([n for _t, n in outer], dtype=float)
+    after = np.array([n for tt, n in outer if tt > ramp], dtype=float)
+    return {
+        "reached": times[-1] if times else 0.0,
+        "mean_outer": float(k.mean()) if k.size else float("nan"),
+        "mean_outer_after_ramp": float(after.mean()) if after.size else float("nan"),
+        "steps": int(k.size),
+    }
+
+
 def wrongly_oriented(log: Path) -> int:
     text = log.read_text(errors="replace")
-    return sum(int(m) for m in _ORIENTED.findall(text[text.rfind("Checking geometry..."):]))
+    return sum(int(m) for m in _ORIENTED.findall(text[text.rfind("Checking geometry...") :]))
 
 
 def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
@@ -158,11 +209,15 @@ def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
         )
     except FluidFailed as exc:
         row.update(completed=False, error=str(exc).splitlines()[0][:300])
-        times = [float(p.name) for p in case.path.iterdir() if _is_time(p.name)]
-        row["reached"] = max(times, default=0.0)
+        row.update(log_outer_loop(case.path / "log.pimpleFoam", ramp))
     row["wall_s"] = time.perf_counter() - tic
-    worst = {"non_ortho": 0.0, "skewness": 0.0, "oriented": 0, "min_volume": np.inf,
-             "failed_times": []}
+    worst = {
+        "non_ortho": 0.0,
+        "skewness": 0.0,
+        "oriented": 0,
+        "min_volume": np.inf,
+        "failed_times": [],
+    }
     for t in sorted((p.name for p in case.path.iterdir() if _is_time(p.name)), key=float):
         if float(t) == 0.0:
             continue
@@ -186,6 +241,18 @@ def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
     if not args.keep and row["completed"]:
         shutil.rmtree(case.path, ignore_errors=True)
     return row
+
+
+def _key(row: dict) -> tuple:
+    """Runs are merged by candidate and test bed."""
+    return (
+        row["candidate"],
+        row["tip_rotation"],
+        row["tip_deflection"],
+        row["frequency"],
+        row["dt"],
+        row.get("mesh_only", False),
+    )
 
 
 def _is_time(name: str) -> bool:
@@ -227,18 +294,18 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"unknown candidates {unknown}; known: {list(CANDIDATES)}")
     args.work.mkdir(parents=True, exist_ok=True)
     old = json.loads(args.out.read_text()) if args.out.exists() else {"runs": []}
-    runs = {(r["candidate"], r["tip_rotation"]): r for r in old["runs"]}
+    runs = {_key(r): r for r in old["runs"]}
     for name in names:
         for rot in args.rotations:
             row = run_one(name, CANDIDATES[name], rot, args, args.work)
             print(json.dumps(row), flush=True)
-            runs[(name, rot)] = row
+            runs[_key(row)] = row
             out = {
                 "machine": platform.node(),
                 "python": sys.version.split()[0],
                 "test_bed": "channel coarse, standing wave TravellingWave.with_tip, "
                 "interface held within each step",
-                "runs": sorted(runs.values(), key=lambda r: (r["candidate"], r["tip_rotation"])),
+                "runs": sorted(runs.values(), key=_key),
             }
             args.out.parent.mkdir(parents=True, exist_ok=True)
             args.out.write_text(json.dumps(out, indent=1) + "\n")

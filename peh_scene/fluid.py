@@ -99,8 +99,9 @@ class Fluid(_Section):
     outer_relative_tolerance: Annotated[float, Field(ge=0.0, lt=1.0)] = Field(
         default=0.0,
         description="PIMPLE's residualControl relTol for U and p: the outer loop also ends "
-        "once their initial residuals fell below this fraction of the ones after the step's "
-        "first outer corrector (0: outer_tolerance alone)",
+        "once their initial residuals fell below this fraction of the step's first ones "
+        "(0: outer_tolerance alone). For prescribed motion; in a coupled run it ends the outer "
+        "loop before the coupling converges (0.02: every step unconverged after 2 iterations)",
     )
     correctors: PositiveInt = Field(default=3, description="PIMPLE pressure correctors")
     non_orthogonal_correctors: Annotated[int, Field(ge=0)] = Field(

@@ -234,3 +234,36 @@ def test_prescribed_cli_reports_mesh_and_timings(tmp_path, shim):
     assert list(mesh) == ["0.005", "0.01"]
     assert all(m["ok"] and m["min_volume_m3"] > 0 for m in mesh.values())
     assert summary["timings"]["exchanges"] >= 10
+
+
+def test_outer_loop_and_mesh_motion_dictionaries(tmp_path):
+    """fluid.outer_relative_tolerance lands in PIMPLE's residualControl as relTol of U and
+    p next to the absolute tolerance; fluid.mesh_motion picks the motion solver."""
+    from openfoam_cases.builder import _copy_templates, write_controls
+
+    for rel in (0.0, 0.02):
+        scene = tiny_scene(outer_tolerance=1e-6, outer_relative_tolerance=rel)
+        case = tmp_path / f"rel{rel}"
+        _copy_templates(case)
+        write_controls(case, scene.fluid, 0.01, {})
+        rc = FoamFile(case / "system/fvSolution")["PIMPLE"]["residualControl"]
+        for field in ("p", "U"):
+            assert rc[field]["tolerance"] == pytest.approx(1e-6)
+            assert rc[field]["relTol"] == pytest.approx(rel)
+    with pytest.raises(Exception, match="outer_relative_tolerance"):
+        tiny_scene(outer_relative_tolerance=1.0)
+
+
+@needs_openfoam
+def test_default_mesh_motion_dictionary(tiny_case):
+    from peh_scene.fluid import Fluid
+
+    default = Fluid()
+    dm = FoamFile(tiny_case.path / "constant/dynamicMeshDict")
+    solver = {"laplacian": "displacementLaplacian", "sbr_stress": "displacementSBRStress"}[
+        default.mesh_motion
+    ]
+    assert dm["solver"] == solver
+    assert "diffusivity" in dm[f"{solver}Coeffs"]
+    rc = FoamFile(tiny_case.path / "system/fvSolution")["PIMPLE"]["residualControl"]
+    assert rc["p"]["relTol"] == pytest.approx(default.outer_relative_tolerance)
