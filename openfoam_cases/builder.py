@@ -213,6 +213,7 @@ def write_controls(
         pimple["moveMeshOuterCorrectors"] = True
         for field in ("p", "U"):
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
+            pimple["residualControl"][field]["relTol"] = float(fluid.outer_relative_tolerance)
 
 
 def _refinement(fluid: Fluid) -> float:
