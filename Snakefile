@@ -36,4 +36,6 @@ rule all:
 
 onerror:
     # a study that lost conditions (--keep-going) still reports the others and why
-    shell("python {workflow.basedir}/workflow/scripts/report_md.py {REPORT_ARGS} || true")
+    shell(
+        "python {workflow.basedir}/workflow/scripts/report_md.py {REPORT_ARGS} --incomplete || true"
+    )

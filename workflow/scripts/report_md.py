@@ -3,7 +3,8 @@
 Written from whatever the study has produced, so that a run with --keep-going that
 lost some conditions still reports the others and says why each missing one failed.
 
-Usage (the report rule, and the workflow's onerror handler):
+Usage (the report rule; the workflow's onerror handler adds --incomplete and writes
+results/report.incomplete.md instead, so that a rerun still builds the real one):
     python report_md.py --results R --name N --studies tip length --conditions A B ...
 """
 
@@ -95,6 +96,11 @@ def main():
     ap.add_argument("--studies", nargs="+", required=True)
     ap.add_argument("--conditions", nargs="+", required=True)
     ap.add_argument("--logs", default="logs")
+    ap.add_argument(
+        "--incomplete",
+        action="store_true",
+        help="the study stopped with failures: write results/report.incomplete.md",
+    )
     args = ap.parse_args()
     results = Path(args.results)
     study_dir = results / args.name
@@ -210,9 +216,15 @@ def main():
             ["condition", "reason (end of its log)"],
             [[c, failure(logs, study_dir, c).replace("|", "/")] for c in failed],
         )
+    if args.incomplete:
+        # not the workflow's target: a rerun must still see the report as missing
+        out = results / "report.incomplete.md"
+    else:
+        (results / "report.incomplete.md").unlink(missing_ok=True)
     tmp = out.with_suffix(".md.partial")
     tmp.write_text("\n".join(L) + "\n")
     tmp.replace(out)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":
