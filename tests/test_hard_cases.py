@@ -58,3 +58,19 @@ def test_stiff_circuit_range_is_stable_with_one_time_step():
         peaks[R] = np.abs(out.phi).max()
     # the voltage rises with the load up to its open-circuit value
     assert peaks[10.0] < peaks[1.0e3] < peaks[5.0e4] <= 1.01 * peaks[1.0e7]
+
+
+def test_forced_response_stays_stationary():
+    """Base-driven at 0.8 of the wet mode-1 frequency for 40 periods: once the start-up
+    transient has gone (rho_inf 0.8 removes it), the amplitude repeats period after period
+    (benchmarks/hard_cases.py runs 200 periods: drift 5e-17 in amplitude, 8e-6 in energy
+    per period)."""
+    out = run(base=(0.05, 0.8), periods=40, steps_per_period=40)
+    assert out.completed and out.unconverged == 0, out.reason
+    T = 1.0 / (0.8 * out.f_wet)
+    k = np.floor((out.t - out.t[0]) / T).astype(int)
+    amp = np.array([np.ptp(out.tip[k == i]) / 2 for i in range(k.max())])
+    assert amp[:3].std() / amp[:3].mean() > 0.05  # a real transient at the start ...
+    last = amp[-10:]
+    assert last.std() / last.mean() < 1e-4  # ... gone by the end
+    assert abs(last.mean() / amp[-20:-10].mean() - 1.0) < 1e-3
