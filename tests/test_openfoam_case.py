@@ -267,3 +267,25 @@ def test_default_mesh_motion_dictionary(tiny_case):
     assert "diffusivity" in dm[f"{solver}Coeffs"]
     rc = FoamFile(tiny_case.path / "system/fvSolution")["PIMPLE"]["residualControl"]
     assert rc["p"]["relTol"] == pytest.approx(default.outer_relative_tolerance)
+
+
+@needs_openfoam
+def test_retarget_sets_every_place_of_the_flow_condition(tiny_case, tmp_path):
+    """A warm start from a neighbouring condition: inlet, nu = mu / rho, and both densities
+    that scale the kinematic pressure (coupler, forces function object) change together."""
+    import shutil
+
+    from foamlib import FoamFieldFile
+
+    from openfoam_cases.case import MANIFEST_NAME, Manifest
+    from openfoam_cases.retarget import retarget_condition
+
+    case = tmp_path / "case"
+    shutil.copytree(tiny_case.path, case)
+    retarget_condition(case, case / "0", inlet_velocity=10.3, density=17.5, viscosity=0.2)
+    assert list(FoamFieldFile(case / "0/U").boundary_field["inlet"]["value"]) == [10.3, 0, 0]
+    assert FoamFile(case / "constant/transportProperties")["nu"] == pytest.approx(0.2 / 17.5)
+    assert FoamFile(case / "system/lumpedPointMovement")["forces"]["rhoRef"] == 17.5
+    assert FoamFile(case / "system/controlDict")["functions"]["beamForces"]["rhoInf"] == 17.5
+    m = Manifest.read(case / MANIFEST_NAME)
+    assert (m.inlet_velocity, m.density, m.viscosity) == (10.3, 17.5, 0.2)

@@ -60,8 +60,10 @@ def _without_end(dump: dict) -> dict:
     return {**dump, "time": time_}
 
 
-#: sections that must be those of a warm start's source run (the fluid case is reused)
+#: sections that must be those of a warm start's source run (the fluid case is reused),
+#: but for the flow condition, which the case is set to anew
 _WARM_SAME = ("beam", "fluid", "coupling", "output", "newton")
+_WARM_CONDITION = ("inlet_velocity", "density", "viscosity")
 
 
 #: Fields added with a default that differs from what runs did before them: a stored
@@ -147,12 +149,22 @@ def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
     if before is None:
         raise ValueError(f"warm start: {source} holds no coupled run (no valid scene.json)")
     now, was = scene.model_dump(mode="json"), before.model_dump(mode="json")
-    differ = [k for k in _WARM_SAME if now.get(k) != was.get(k)]
+
+    def same(section):
+        a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
+        if section == "fluid":  # the flow condition may change (a neighbouring condition)
+            for key in _WARM_CONDITION:
+                a.pop(key, None), b.pop(key, None)
+        return a == b
+
+    differ = [k for k in _WARM_SAME if not same(k)]
     if differ:
         raise ValueError(
             f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
-            "only circuit and time may change"
+            f"only circuit, time and the flow condition ({', '.join(_WARM_CONDITION)}) "
+            "may change"
         )
+    new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
     found = last_checkpoint(source, scene.fluid.dt)
     if found is None:
         raise ValueError(f"warm start: {source} has no checkpoint with its fluid time yet")
@@ -190,6 +202,13 @@ def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
 
     with FoamFile(case_dir / "system/controlDict") as f:
         f["startFrom"] = "latestTime"
+    if new_condition:
+        from openfoam_cases.retarget import retarget_condition
+
+        fl = scene.fluid
+        retarget_condition(
+            case_dir, case_dir / time_dir.name, fl.inlet_velocity, fl.density, fl.viscosity
+        )
     write_json(out_dir / "scene.json", now)
     write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
     if say:
