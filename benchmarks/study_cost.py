@@ -1,0 +1,98 @@
+"""Cost and state of every condition of a study, finished or not, from its run folders.
+
+    python benchmarks/study_cost.py results/flag --out benchmarks/measured/study_flag
+
+For each condition: finished (summary.json) or how far its last checkpoint got, steps,
+coupling iterations and outer correctors a step, the wall time of the steps by part
+(fluid, beam, exchange, accelerator), the tip's amplitude over the last 50 ms and the
+largest tip rotation so far. Writes <out>.csv and <out>.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
+
+
+def _latest_checkpoint(run: Path) -> Path | None:
+    found = []
+    for p in (run / "checkpoints").glob("*.npz"):
+        try:
+            found.append((float(p.stem), p))
+        except ValueError:
+            continue
+    return max(found)[1] if found else None
+
+
+def condition_row(cond_dir: Path) -> dict | None:
+    run = cond_dir / "fsi"
+    ck = _latest_checkpoint(run)
+    if ck is None:
+        return None
+    with np.load(ck) as data:
+        records = json.loads(str(data["records"]))
+        t, d = data["rec_t"], data["rec_d"]
+    done = (run / "summary.json").exists()
+    summary = json.loads((run / "summary.json").read_text()) if done else {}
+    if done:
+        with open(run / "coupling.csv", newline="") as f:
+            records = [{k: float(v) if k != "converged" else v for k, v in r.items()}
+                       for r in csv.DictReader(f)]  # fmt: skip
+    wall = {k: float(sum(r[k] for r in records)) for k in PARTS}
+    total = sum(wall.values()) or 1.0
+    late = t >= t[-1] - 0.05
+    row = {
+        "condition": cond_dir.name,
+        "state": summary.get("stopped", "running or interrupted"),
+        "simulated_to_s": float(summary.get("end_time", t[-1])),
+        "steps": len(records),
+        "wall_of_steps_s": round(total, 1),
+        "iterations_per_step": round(float(np.mean([r["iterations"] for r in records])), 3),
+        "correctors_per_step": round(float(np.mean([r["correctors"] for r in records])), 3),
+        "unconverged_steps": int(sum(1 for r in records if str(r["converged"]) != "True")),
+        "fluid_percent": round(100 * wall["seconds_fluid"] / total, 1),
+        "beam_percent": round(100 * wall["seconds_beam"] / total, 1),
+        "exchange_percent": round(100 * wall["seconds_exchange"] / total, 1),
+        "tip_range_last_50ms_m": float(np.ptp(d[late, -2])),
+        "tip_rotation_max_rad": float(np.abs(d[:, -1]).max()),
+    }
+    lco = summary.get("lco", {})
+    if lco.get("reached"):
+        row.update(frequency_hz=lco["frequency_hz"], tip_amplitude_m=lco["tip_amplitude_m"],
+                   lco_start_s=lco["start_s"], steady_periods=lco["steady_periods"])  # fmt: skip
+    bench = cond_dir / "benchmarks/fsi.tsv"
+    if bench.exists():
+        with open(bench, newline="") as f:
+            row["job_wall_s"] = float(next(csv.DictReader(f, delimiter="\t"))["s"])
+    return row
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study_dir", type=Path, help="results/<name>")
+    ap.add_argument("--out", required=True, help="output path without extension")
+    args = ap.parse_args(argv)
+    rows = [r for c in sorted(args.study_dir.iterdir()) if c.is_dir()
+            for r in [condition_row(c)] if r is not None]  # fmt: skip
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    out.with_suffix(".json").write_text(json.dumps(rows, indent=2) + "\n")
+    for r in rows:
+        print(r)
+
+
+if __name__ == "__main__":
+    main()
