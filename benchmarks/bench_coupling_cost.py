@@ -33,10 +33,10 @@ import time
 from pathlib import Path
 
 from beam_solver.coupling.driver import WALL_PARTS, read_step_records
-from beam_solver.coupling.run_fsi import stored_scene
 from beam_solver.output import write_json
 from openfoam_cases import build_case
 from openfoam_cases.prescribed import RecordedMotion, run_prescribed
+from peh_scene import stored_scene
 
 
 def coupled_figures(run_dir: Path, end: float) -> dict:

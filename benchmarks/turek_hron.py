@@ -26,8 +26,8 @@ import numpy as np
 
 from beam_solver.coupling.driver import WALL_PARTS, read_step_records
 from beam_solver.coupling.lco import lco_summary
-from beam_solver.coupling.run_fsi import stored_scene
 from beam_solver.output import write_json, write_text
+from peh_scene import stored_scene
 
 #: Turek & Hron (2006), Table 12 (FSI2) and 13 (FSI3) finest level: u_y of point A
 #: as mean, amplitude (m) and frequency (Hz).

@@ -10,6 +10,7 @@ from .load import (
 )
 from .model import *  # noqa: F403
 from .model import __all__ as _model_all
+from .stored import stored_scene
 
 __all__ = [
     "SceneError",
@@ -18,5 +19,6 @@ __all__ = [
     "load_scene",
     "load_scene_or_exit",
     "parse_scene",
+    "stored_scene",
     *_model_all,
 ]

@@ -1,12 +1,19 @@
-"""Limit-cycle figures of a coupled run: frequency, tip amplitude, peak voltage."""
+"""Limit cycle of a coupled run: its figures (frequency, tip amplitude, peak voltage), and
+the test that ends a run once it is on it (``time.settle``)."""
 
 from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from acc.steady import NotLimitCycleError, steady_metrics
 
-__all__ = ["lco_summary"]
+if TYPE_CHECKING:
+    from ..model import BeamModel
+    from ..record import Recorder
+
+__all__ = ["lco_summary", "Settled", "on_limit_cycle"]
 
 
 def lco_summary(t: np.ndarray, tip: np.ndarray, voltage: np.ndarray | None = None) -> dict:
@@ -38,3 +45,32 @@ def lco_summary(t: np.ndarray, tip: np.ndarray, voltage: np.ndarray | None = Non
         except NotLimitCycleError as exc:
             out["voltage_reason"] = str(exc)
     return out
+
+
+class Settled(Exception):
+    """The run reached its limit cycle (time.settle): end it here."""
+
+
+def on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -> bool:
+    """True when the tip motion (and the voltage) recorded after ``since`` hold
+    ``settle.periods`` steady whole periods."""
+    n = recorder.n
+    t = recorder.t[:n]
+    keep = t >= since
+    if keep.sum() < 16:
+        return False
+    tip = recorder.d[:n, -3:-1][keep] @ model.normal
+    signals = [tip] + ([recorder.phi[:n][keep]] if model.electrode is not None else [])
+    try:
+        m = steady_metrics(t[keep], tip, rtol=settle.rtol, min_periods=settle.periods)
+        if not m.steady[0]:
+            return False
+        for y in signals[1:]:
+            mv = steady_metrics(
+                t[keep], y, period=m.period, rtol=settle.rtol, min_periods=settle.periods
+            )
+            if not mv.steady[0]:
+                return False
+    except NotLimitCycleError:
+        return False
+    return True

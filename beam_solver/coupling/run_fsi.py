@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from peh_scene import Scene
+from peh_scene import Scene, stored_scene
 
 from ..dynamics import DynamicBeam
 from ..initial import initial_displacement
@@ -32,10 +32,11 @@ from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver
 from .interface import InterfaceMap
-from .lco import lco_summary
+from .lco import Settled, lco_summary, on_limit_cycle
 from .restart import CHECKPOINTS, CheckpointWriter, latest_restart, prune_checkpoints
+from .warm_start import WARM_START, source_moment, warm_case, warm_voltage
 
-__all__ = ["accelerator_for", "run_fsi", "stored_scene"]
+__all__ = ["accelerator_for", "run_fsi"]
 
 
 def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
@@ -58,37 +59,6 @@ def _without_end(dump: dict) -> dict:
     """A scene dump without time.end and time.settle: extending a run is resuming it."""
     time_ = {k: v for k, v in (dump.get("time") or {}).items() if k not in _RESUMABLE_TIME}
     return {**dump, "time": time_}
-
-
-#: sections that must be those of a warm start's source run (the fluid case is reused),
-#: but for the flow condition, which the case is set to anew
-_WARM_SAME = ("beam", "fluid", "coupling", "output", "newton")
-_WARM_CONDITION = ("inlet_velocity", "density", "viscosity")
-
-
-#: Fields added with a default that differs from what runs did before them: a stored
-#: scene without the field ran with this value.
-_BEFORE_FIELD = {("coupling", "rotation"): "node", ("fluid", "ddt"): "Euler"}
-
-
-def stored_scene(path: str | Path) -> Scene | None:
-    """The scene a run was started with (its ``scene.json``), read through today's scene
-    model: a field added since takes its default, so the run stays resumable, unless runs
-    did otherwise before the field existed (``_BEFORE_FIELD``). None when absent or no
-    longer valid."""
-    from peh_scene import SceneError, parse_scene
-
-    path = Path(path)
-    if not path.exists():
-        return None
-    try:
-        stored = json.loads(path.read_text())
-        for (section, key), value in _BEFORE_FIELD.items():
-            if isinstance(stored.get(section), dict):
-                stored[section].setdefault(key, value)
-        return parse_scene(stored)
-    except (SceneError, ValueError):
-        return None
 
 
 def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_changed: bool = False):
@@ -135,149 +105,6 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_cha
     return case, None
 
 
-def _warm_case(scene: Scene, out_dir: Path, source: Path, say):
-    """A new run that starts from the last checkpoint of the run in ``source``: its fluid
-    case at that time, its beam state. Everything but the circuit and the time section
-    must be the source's scene. Returns (case, checkpoint, the source's scene)."""
-    from openfoam_cases import FluidCase
-    from openfoam_cases.traction import SAMPLER
-
-    from .restart import last_checkpoint
-
-    source = Path(source)
-    before = stored_scene(source / "scene.json")
-    if before is None:
-        raise ValueError(f"warm start: {source} holds no coupled run (no valid scene.json)")
-    now, was = scene.model_dump(mode="json"), before.model_dump(mode="json")
-
-    def same(section):
-        a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
-        if section == "fluid":  # the flow condition may change (a neighbouring condition)
-            for key in _WARM_CONDITION:
-                a.pop(key, None), b.pop(key, None)
-        return a == b
-
-    differ = [k for k in _WARM_SAME if not same(k)]
-    if differ:
-        raise ValueError(
-            f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
-            f"only circuit, time and the flow condition ({', '.join(_WARM_CONDITION)}) "
-            "may change"
-        )
-    new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
-    found = last_checkpoint(source, scene.fluid.dt)
-    if found is None:
-        raise ValueError(f"warm start: {source} has no checkpoint with its fluid time yet")
-    checkpoint, time_dir = found
-    if not checkpoint.time < scene.time.end:
-        raise ValueError(
-            f"time.end: {scene.time.end} s is not after the warm start's {checkpoint.time:g} s"
-        )
-    src_case = source / "fluid"
-    case_dir = out_dir / "fluid"
-    keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
-
-    sampler = src_case / "postProcessing" / SAMPLER
-
-    def ignore(folder, names):
-        # the case, the fields of the start time, and the wall shear stress sample of
-        # that step (the viscous load of the first step after it)
-        folder = Path(folder)
-        if folder == src_case:
-            return [n for n in names if n not in keep and n != "postProcessing"
-                    and not n.endswith(".json")]  # fmt: skip
-        if folder == src_case / "postProcessing":
-            return [n for n in names if n != SAMPLER]
-        if folder == sampler:
-            return [n for n in names if n != time_dir.name]
-        return []
-
-    shutil.rmtree(case_dir, ignore_errors=True)
-    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
-    tmp = out_dir / "fluid.partial"
-    shutil.rmtree(tmp, ignore_errors=True)
-    shutil.copytree(src_case, tmp, ignore=ignore)
-    tmp.rename(case_dir)
-    from foamlib import FoamFile
-
-    with FoamFile(case_dir / "system/controlDict") as f:
-        f["startFrom"] = "latestTime"
-    if new_condition:
-        from openfoam_cases.retarget import retarget_condition
-
-        fl = scene.fluid
-        retarget_condition(
-            case_dir, case_dir / time_dir.name, fl.inlet_velocity, fl.density, fl.viscosity
-        )
-    write_json(out_dir / "scene.json", now)
-    write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
-    if say:
-        say(f"warm start from {source} at t = {checkpoint.time:g} s")
-    return FluidCase(case_dir), checkpoint, before
-
-
-#: where a warm-started run records its source (it outlives resumptions)
-WARM_START = "warm_start.json"
-
-
-def _source_moment(source: Scene, state) -> np.ndarray | None:
-    """The piezoelectric moment of the source run's electrode at its checkpoint (it no
-    longer acts in the warm-started run); None when the source ran one-way."""
-    src = BeamModel(source)
-    el = src.electrode
-    if el is None or not el.two_way:
-        return None
-    return el.theta * state.phi * el.b
-
-
-def _warm_voltage(model: BeamModel, warm) -> float:
-    """The voltage the new electrode would carry at the warm start: the one-way circuit
-    run over the source's recorded motion. Starting uncharged instead leaves an offset
-    that decays only with R C_p (seconds here, against periods of tens of ms)."""
-    from acc.voltage import one_way_voltage
-
-    el = model.electrode
-    if el is None:
-        return 0.0
-    t, d = warm.recorder["t"], warm.recorder["d"]
-    if t.size == 0 or t[-1] < warm.beam.t:
-        t, d = np.append(t, warm.beam.t), np.vstack([d, warm.beam.d])
-    if t.size < 2:
-        return 0.0
-    return float(one_way_voltage(t, d @ el.b, el.theta, el.C_p, el.R)[-1])
-
-
-class _Settled(Exception):
-    """The run reached its limit cycle (time.settle): end it here."""
-
-
-def _on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -> bool:
-    """True when the tip motion (and the voltage) recorded after ``since`` hold
-    ``settle.periods`` steady whole periods."""
-    from acc.steady import NotLimitCycleError, steady_metrics
-
-    n = recorder.n
-    t = recorder.t[:n]
-    keep = t >= since
-    if keep.sum() < 16:
-        return False
-    tip = recorder.d[:n, -3:-1][keep] @ model.normal
-    signals = [tip] + ([recorder.phi[:n][keep]] if model.electrode is not None else [])
-    try:
-        m = steady_metrics(t[keep], tip, rtol=settle.rtol, min_periods=settle.periods)
-        if not m.steady[0]:
-            return False
-        for y in signals[1:]:
-            mv = steady_metrics(
-                t[keep], y, period=m.period, rtol=settle.rtol, min_periods=settle.periods
-            )
-            if not mv.steady[0]:
-                return False
-    except NotLimitCycleError:
-        return False
-    return True
-
-
 def _write_table(path: Path, table: list[dict]) -> None:
     buf = io.StringIO()
     if table:
@@ -322,7 +149,7 @@ def run_fsi(
         )
         overwrite = overwrite or not same
     if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
-        case, warm, warm_scene = _warm_case(scene, out_dir, Path(warm_start), say)
+        case, warm, warm_scene = warm_case(scene, out_dir, Path(warm_start), say)
         checkpoint = None
     else:
         case, checkpoint = _prepare_case(scene, out_dir, overwrite, say, restart_changed)
@@ -339,7 +166,7 @@ def run_fsi(
         # the source's motion and fluid load, the new circuit uncharged
         b = warm.beam
         state = beam.start(
-            b.t, b.d, b.v, b.g, _warm_voltage(model, warm), _source_moment(warm_scene, b)
+            b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
         )
         accelerator.restore(warm.accelerator)
         recorder.add(state.t, state.d, state.phi)
@@ -377,8 +204,8 @@ def run_fsi(
             recorder.add(st.t, st.d, st.phi)
         if writer.maybe_write(st, accelerator, recorder, driver) is not None:
             prune_checkpoints(out_dir, keep=2)
-            if settle is not None and _on_limit_cycle(recorder, model, settle, since):
-                raise _Settled
+            if settle is not None and on_limit_cycle(recorder, model, settle, since):
+                raise Settled
         bar.update(st.t - bar.n)
         bar.set_postfix_str(f"step {st.step}", refresh=False)
         if stop_after is not None and st.step >= done + stop_after:
@@ -409,7 +236,7 @@ def run_fsi(
     try:
         fluid.start()
         driver.run()
-    except _Settled:
+    except Settled:
         settled = True
         if say:
             say(f"on its limit cycle at t = {beam.checkpoint().t:.4g} s: stopping")

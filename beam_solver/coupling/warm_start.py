@@ -1,0 +1,140 @@
+"""Warm start: a new coupled run from another run's last checkpoint.
+
+Another electrode, load or circuit coupling on an established limit cycle (the study's
+two-way ranges), or a neighbouring flow condition: the fluid case is copied at the
+checkpoint (its fields, mesh motion and the viscous-traction sample of that step), the
+beam state taken over, and the new circuit started where the one-way circuit over the
+source's motion has its voltage.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from peh_scene import Scene, stored_scene
+
+from ..model import BeamModel
+from ..output import write_json
+from .restart import CHECKPOINTS
+
+__all__ = ["WARM_START", "warm_case", "source_moment", "warm_voltage"]
+
+#: sections that must be those of a warm start's source run (the fluid case is reused),
+#: but for the flow condition, which the case is set to anew
+_WARM_SAME = ("beam", "fluid", "coupling", "output", "newton")
+_WARM_CONDITION = ("inlet_velocity", "density", "viscosity")
+
+
+def warm_case(scene: Scene, out_dir: Path, source: Path, say):
+    """A new run that starts from the last checkpoint of the run in ``source``: its fluid
+    case at that time, its beam state. Everything but the circuit and the time section
+    must be the source's scene. Returns (case, checkpoint, the source's scene)."""
+    from openfoam_cases import FluidCase
+    from openfoam_cases.traction import SAMPLER
+
+    from .restart import last_checkpoint
+
+    source = Path(source)
+    before = stored_scene(source / "scene.json")
+    if before is None:
+        raise ValueError(f"warm start: {source} holds no coupled run (no valid scene.json)")
+    now, was = scene.model_dump(mode="json"), before.model_dump(mode="json")
+
+    def same(section):
+        a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
+        if section == "fluid":  # the flow condition may change (a neighbouring condition)
+            for key in _WARM_CONDITION:
+                a.pop(key, None), b.pop(key, None)
+        return a == b
+
+    differ = [k for k in _WARM_SAME if not same(k)]
+    if differ:
+        raise ValueError(
+            f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
+            f"only circuit, time and the flow condition ({', '.join(_WARM_CONDITION)}) "
+            "may change"
+        )
+    new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
+    found = last_checkpoint(source, scene.fluid.dt)
+    if found is None:
+        raise ValueError(f"warm start: {source} has no checkpoint with its fluid time yet")
+    checkpoint, time_dir = found
+    if not checkpoint.time < scene.time.end:
+        raise ValueError(
+            f"time.end: {scene.time.end} s is not after the warm start's {checkpoint.time:g} s"
+        )
+    src_case = source / "fluid"
+    case_dir = out_dir / "fluid"
+    keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
+
+    sampler = src_case / "postProcessing" / SAMPLER
+
+    def ignore(folder, names):
+        # the case, the fields of the start time, and the wall shear stress sample of
+        # that step (the viscous load of the first step after it)
+        folder = Path(folder)
+        if folder == src_case:
+            return [n for n in names if n not in keep and n != "postProcessing"
+                    and not n.endswith(".json")]  # fmt: skip
+        if folder == src_case / "postProcessing":
+            return [n for n in names if n != SAMPLER]
+        if folder == sampler:
+            return [n for n in names if n != time_dir.name]
+        return []
+
+    shutil.rmtree(case_dir, ignore_errors=True)
+    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+    tmp = out_dir / "fluid.partial"
+    shutil.rmtree(tmp, ignore_errors=True)
+    shutil.copytree(src_case, tmp, ignore=ignore)
+    tmp.rename(case_dir)
+    from foamlib import FoamFile
+
+    with FoamFile(case_dir / "system/controlDict") as f:
+        f["startFrom"] = "latestTime"
+    if new_condition:
+        from openfoam_cases.retarget import retarget_condition
+
+        fl = scene.fluid
+        retarget_condition(
+            case_dir, case_dir / time_dir.name, fl.inlet_velocity, fl.density, fl.viscosity
+        )
+    write_json(out_dir / "scene.json", now)
+    write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
+    if say:
+        say(f"warm start from {source} at t = {checkpoint.time:g} s")
+    return FluidCase(case_dir), checkpoint, before
+
+
+#: where a warm-started run records its source (it outlives resumptions)
+WARM_START = "warm_start.json"
+
+
+def source_moment(source: Scene, state) -> np.ndarray | None:
+    """The piezoelectric moment of the source run's electrode at its checkpoint (it no
+    longer acts in the warm-started run); None when the source ran one-way."""
+    src = BeamModel(source)
+    el = src.electrode
+    if el is None or not el.two_way:
+        return None
+    return el.theta * state.phi * el.b
+
+
+def warm_voltage(model: BeamModel, warm) -> float:
+    """The voltage the new electrode would carry at the warm start: the one-way circuit
+    run over the source's recorded motion. Starting uncharged instead leaves an offset
+    that decays only with R C_p (seconds here, against periods of tens of ms)."""
+    from acc.voltage import one_way_voltage
+
+    el = model.electrode
+    if el is None:
+        return 0.0
+    t, d = warm.recorder["t"], warm.recorder["d"]
+    if t.size == 0 or t[-1] < warm.beam.t:
+        t, d = np.append(t, warm.beam.t), np.vstack([d, warm.beam.d])
+    if t.size < 2:
+        return 0.0
+    return float(one_way_voltage(t, d @ el.b, el.theta, el.C_p, el.R)[-1])
