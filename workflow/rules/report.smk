@@ -6,6 +6,7 @@ rule figures:
     input:
         summary=run_summary,
         npz=record,
+        choices=expand(f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json", study=STUDIES, allow_missing=True),
     output:
         psi=report(
             f"{COND_DIR}/figures/psi.png",
@@ -20,6 +21,13 @@ rule figures:
             category="Limit cycle",
             subcategory="{condition}",
             labels={"condition": "{condition}", "figure": "flag snapshots"},
+        ),
+        voltage=report(
+            f"{COND_DIR}/figures/voltage.png",
+            caption="../report/voltage.rst",
+            category="Limit cycle",
+            subcategory="{condition}",
+            labels={"condition": "{condition}", "figure": "voltage"},
         ),
         flow=report(
             f"{COND_DIR}/figures/flow.png",

@@ -1,7 +1,10 @@
 """Pictures of one condition's full-coverage run: psi(x, t) and curvature over one
-limit-cycle period, flag snapshots, and the flow (vorticity) at the last written time.
+limit-cycle period, flag snapshots, the one-way voltage of the chosen ranges against
+time, and the flow (vorticity) at the last written time.
 
-Usage: python figures.py RUN_DIR OUT_DIR   (RUN_DIR holds beam.npz and summary.json)
+Usage: python figures.py RUN_DIR OUT_DIR [CHOICE.json ...]
+(RUN_DIR holds beam.npz and summary.json; the choices of acc rank add their ranges to the
+voltage figure)
 """
 
 import json
@@ -55,6 +58,33 @@ def snapshots_figure(rec, summary, path):
     plt.close(fig)
 
 
+def voltage_figure(rec, summary, choices, path):
+    """One-way voltage against time over the last three periods: full coverage, and the
+    ACC and best ranges of each study (exact circuit solution on the recorded psi)."""
+    from acc.voltage import voltages
+
+    t = rec["t"]
+    ranges, labels = [(rec["axial"][0], rec["axial"][-1])], ["full coverage"]
+    for study, ch in choices.items():
+        for key, name in (("chosen", "ACC"), ("best_by_voltage", "best")):
+            r = ch[key]
+            ranges.append((r["x1_m"], r["x2_m"]))
+            labels.append(f"{study} {name} [{r['x1_m']:.3f}, {r['x2_m']:.3f}] m")
+    phi = voltages(t, rec["axial"], rec["psi"].T, np.array(ranges), float(rec["theta"]),
+                   float(rec["capacitance_per_length"]), float(rec["resistance"]))  # fmt: skip
+    _, T = last_period(t, summary)
+    k = t >= t[-1] - 3 * T
+    fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
+    for y, label in zip(phi, labels, strict=True):
+        ax.plot(t[k], y[k], lw=1.2, label=label)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("voltage (V)")
+    ax.set_title("one-way voltage over the last three periods")
+    ax.legend(fontsize=7, ncol=2)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def flow_figure(case_dir, path):
     """Vorticity of the last written time, off-screen with pyvista."""
     import pyvista as pv
@@ -77,7 +107,7 @@ def flow_figure(case_dir, path):
     p.close()
 
 
-def main(run_dir, out_dir):
+def main(run_dir, out_dir, choice_files=()):
     run_dir, out_dir = Path(run_dir), Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     summary = json.loads((run_dir / "summary.json").read_text())
@@ -85,18 +115,28 @@ def main(run_dir, out_dir):
         rec = {k: data[k] for k in data.files}
     psi_figure(rec, summary, out_dir / "psi.png")
     snapshots_figure(rec, summary, out_dir / "snapshots.png")
+    choices = {json.loads(Path(c).read_text())["study"]: json.loads(Path(c).read_text())
+               for c in choice_files}  # fmt: skip
+    if "theta" in rec:
+        voltage_figure(rec, summary, choices, out_dir / "voltage.png")
+    else:
+        _note_figure("scene without a circuit: no voltage", out_dir / "voltage.png")
     if (run_dir / "fluid").is_dir():
         flow_figure(run_dir / "fluid", out_dir / "flow.png")
     else:  # a structure-only scene has no flow: say so in the picture's place
-        fig = plt.figure(figsize=(6, 1))
-        fig.text(0.5, 0.5, "structure-only scene: no flow", ha="center", va="center")
-        fig.savefig(out_dir / "flow.png", dpi=80)
-        plt.close(fig)
+        _note_figure("structure-only scene: no flow", out_dir / "flow.png")
+
+
+def _note_figure(text, path):
+    fig = plt.figure(figsize=(6, 1))
+    fig.text(0.5, 0.5, text, ha="center", va="center")
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
     if "snakemake" in globals():
         sm = snakemake  # noqa: F821
-        main(Path(sm.input.summary).parent, Path(sm.output.psi).parent)
+        main(Path(sm.input.summary).parent, Path(sm.output.psi).parent, sm.input.choices)
     else:
-        main(*sys.argv[1:3])
+        main(sys.argv[1], sys.argv[2], sys.argv[3:])

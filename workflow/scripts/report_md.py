@@ -193,7 +193,7 @@ def main():
         L += [f"### {c}", ""]
         for study in args.studies:
             L += [f"![ranking {study}]({args.name}/{c}/acc/{study}/ranking_{study}.png)", ""]
-        for pic in ("psi", "snapshots", "flow"):
+        for pic in ("voltage", "psi", "snapshots", "flow"):
             if (d / f"figures/{pic}.png").exists():
                 L += [f"![{pic}]({args.name}/{c}/figures/{pic}.png)", ""]
     L += ["## Cost", ""]
