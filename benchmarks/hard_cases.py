@@ -11,8 +11,6 @@ from their run summaries (--runs DIR...: worst mesh quality is not in a summary 
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 import sys
 import time
 from pathlib import Path
@@ -20,7 +18,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 from hard_cases import run  # noqa: E402
+from rows import write_rows  # noqa: E402
 
 
 def _row(case, out, seconds, **extra):
@@ -84,16 +84,7 @@ def main(argv=None):
     ap.add_argument("--periods", type=int, default=200, help="periods of the long run")
     args = ap.parse_args(argv)
     rows = added_mass_rows() + circuit_rows() + [long_run_row(args.periods)]
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    keys = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    with open(out.with_suffix(".csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=2) + "\n")
+    write_rows(args.out, rows)
     for r in rows:
         print(r)
 

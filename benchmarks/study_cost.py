@@ -13,9 +13,13 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from rows import write_rows  # noqa: E402
 
 PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
 
@@ -80,16 +84,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     rows = [r for c in sorted(args.study_dir.iterdir()) if c.is_dir()
             for r in [condition_row(c)] if r is not None]  # fmt: skip
-    keys = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    with open(out.with_suffix(".csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=2) + "\n")
+    write_rows(args.out, rows)
     for r in rows:
         print(r)
 
