@@ -9,11 +9,11 @@ set-threads:
   warm_range: 1
 set-resources:
   fsi:
-    mem_mb: 1500
-    disk_mb: 1500
+    mem_mb: 600
+    disk_mb: 500
   warm_range:
-    mem_mb: 1500
-    disk_mb: 1000
+    mem_mb: 600
+    disk_mb: 300
   acc_rank:
     mem_mb: 2000
   gather:
