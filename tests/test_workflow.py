@@ -68,6 +68,24 @@ def test_one_way_scene_runs_no_range_jobs(tmp_path):
     assert "warm_range" not in counts and counts["fsi"] == 12
 
 
+def test_a_condition_warm_starts_from_its_neighbour(tmp_path):
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["scene"] = str(ROOT / cfg["scene"])
+    cfg["warm_start_from"] = {"v16p3_r19p0": "v16p8_r17p8"}
+    path = tmp_path / "w.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    target = "results/flag/v16p3_r19p0/fsi/summary.json"
+    proc = _snakemake(target, "-n", "-p", "--configfile", str(path), cwd=tmp_path)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0, out[-3000:]
+    assert _job_counts(out)["fsi"] == 2  # the source runs first
+    assert "--warm-start results/flag/v16p8_r17p8/fsi" in out
+    cfg["warm_start_from"] = {"v16p3_r19p0": "v99"}
+    path.write_text(yaml.safe_dump(cfg))
+    bad = _snakemake("-n", "--configfile", str(path), cwd=tmp_path)
+    assert bad.returncode != 0 and "warm_start_from" in bad.stdout + bad.stderr
+
+
 def test_slurm_profile_dry_run(tmp_path):
     pytest.importorskip("snakemake_executor_plugin_slurm")
     proc = _snakemake(

@@ -28,6 +28,12 @@ if config["accuracy"] not in config["accuracy_levels"]:
         f"config: accuracy: '{config['accuracy']}' is not one of the accuracy_levels "
         f"({', '.join(config['accuracy_levels'])})"
     )
+for _c, _src in config.get("warm_start_from", {}).items():
+    if _c not in CONDITIONS or _src not in CONDITIONS or _c == _src:
+        raise ValueError(
+            f"config: warm_start_from: {_c}: {_src}: both must be conditions, and differ "
+            f"({', '.join(CONDITIONS)})"
+        )
 for _c in config.get("confirm", []):
     if _c not in CONDITIONS:
         raise ValueError(f"config: confirm: '{_c}' is not a condition ({', '.join(CONDITIONS)})")
@@ -83,6 +89,16 @@ def range_names(condition, study):
     if condition in config.get("confirm", []):
         return ["acc", "best"]
     return []
+
+
+def warm_source(wildcards):
+    """The full-coverage summary of the condition this one starts from ([] for none)."""
+    src = config.get("warm_start_from", {}).get(wildcards.condition)
+    return [f"{STUDY_DIR}/{src}/fsi/summary.json"] if src else []
+
+
+def warm_start_arg(wildcards, input):
+    return f"--warm-start {Path(input.source[0]).parent}" if input.source else ""
 
 
 def record_dir(wildcards):

@@ -7,12 +7,14 @@
 rule fsi:
     input:
         scene=f"{COND_DIR}/scene.json",
+        source=warm_source,
     output:
         summary=f"{COND_DIR}/fsi/summary.json",
         npz=f"{COND_DIR}/fsi/beam.npz",
         table=f"{COND_DIR}/fsi/coupling.csv",
     params:
         run_dir=f"{COND_DIR}/fsi",
+        warm=warm_start_arg,
     log:
         f"logs/{NAME}/{{condition}}/fsi.log",
     benchmark:
@@ -21,7 +23,7 @@ rule fsi:
         "../envs/peh-acc.yaml"
     shell:
         "python -m beam_solver fsi {input.scene} --out {params.run_dir} --restart-changed "
-        "--quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
+        "{params.warm} --quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
         "tail -n 25 {log} >&2; exit 1; }}"
 
 

@@ -74,6 +74,14 @@ properties:
       two-way (warm start from the condition's limit cycle); [] for none
     items: {type: string}
     default: []
+  warm_start_from:
+    type: object
+    description: >-
+      condition -> another condition whose limit cycle its full-coverage run starts from
+      (a warm start across flow conditions: the flag then needs less time to settle);
+      conditions not named start from rest
+    additionalProperties: {type: string}
+    default: {}
   warm_periods:
     type: number
     exclusiveMinimum: 0
