@@ -59,9 +59,11 @@ def _parser() -> argparse.ArgumentParser:
         "--warm-start",
         metavar="RUN_DIR",
         default=None,
-        help="start from the last checkpoint of the coupled run in RUN_DIR (same scene but "
-        "for circuit and time; the circuit starts uncharged), e.g. a new electrode on an "
-        "established limit cycle; ignored when DIR already holds this run (it resumes)",
+        help="start from the last checkpoint of the coupled run in RUN_DIR: the same scene "
+        "but for circuit, time and the flow condition (fluid.inlet_velocity, density, "
+        "viscosity), e.g. a new electrode on an established limit cycle, or a neighbouring "
+        "condition; the voltage starts where the one-way circuit over RUN_DIR's motion has "
+        "it. Ignored when DIR already holds this run (it resumes)",
     )
     modes = sub.add_parser(
         "modes",
