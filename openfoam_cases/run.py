@@ -19,9 +19,7 @@ its end time.
 from __future__ import annotations
 
 import ctypes
-import math
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -35,8 +33,10 @@ import numpy as np
 from foamlib import FoamFile
 
 from .case import FluidCase
+from .comms_place import comms_mode, place_comms, release_comms
 from .exchange import ExchangeTimeout, FileExchange
 from .foam import FoamError, foam_env, log_tail, time_directories
+from .log_health import LogHealth, fatal_message
 from .lumped_point import format_positions
 from .shim import find_shim, warn_no_shim
 from .traction import TractionSampler
@@ -112,10 +112,6 @@ class Timings:
         }
 
 
-_SHM = "/dev/shm"
-_NUMBER = rb"([-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|nan|inf))"
-_COURANT = re.compile(rb"Courant Number mean: \S+ max: " + _NUMBER)
-_CONTINUITY = re.compile(rb"time step continuity errors : sum local = " + _NUMBER)
 
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child
@@ -199,19 +195,13 @@ class FluidRun:
         if use_shim and self.shim is None:
             raise FileNotFoundError("use_shim=True but the poll shim is not built")
         self.log_path = Path(log) if log is not None else self.case.path / "log.pimpleFoam"
-        if comms not in ("auto", "case", "memory"):
-            raise ValueError(f"comms must be 'auto', 'case' or 'memory', got {comms!r}")
-        if comms == "auto":
-            comms = "memory" if os.access(_SHM, os.W_OK) else "case"
-        self.comms_mode = comms
+        self.comms_mode = comms_mode(comms)
         self.wrapper = list(wrapper or [])
         self.exchange = FileExchange(self.case.comms)
         self.timings = Timings()
         self.proc: subprocess.Popen | None = None
-        self.max_courant_seen = 0.0
-        self.max_continuity_seen = 0.0
+        self.health = LogHealth(self.log_path, max_courant, max_continuity)
         self._log_fh: IO[bytes] | None = None
-        self._log_pos = 0
         self._t_start = 0.0
         self._t_sent: float | None = None
         self._t_read = 0.0
@@ -259,20 +249,8 @@ class FluidRun:
         if self.n_outer is not None:
             with FoamFile(path / "system/fvSolution") as f:
                 f["PIMPLE"]["nOuterCorrectors"] = int(self.n_outer)
-        if self.comms_mode == "memory":
-            import tempfile
-
-            comms_dir = Path(tempfile.mkdtemp(prefix="peh-acc-comms-", dir=_SHM))
-        else:
-            comms_dir = self.case.comms
-        self.exchange = FileExchange(comms_dir)
-        with FoamFile(path / "system/lumpedPointMovement") as f:
-            f["communication"]["commsDir"] = f'"{comms_dir}"'
-            # OpenFOAM counts its waiting in sleep() calls of waitInterval "seconds";
-            # with the shim each is a millisecond.
-            scale = 1000 if self.shim else 1
-            f["communication"]["waitInterval"] = 1
-            f["communication"]["timeOut"] = int(math.ceil(self.timeout * scale))
+        comms = place_comms(path, self.comms_mode, self.timeout, self.shim is not None)
+        self.exchange = FileExchange(comms)
         self.exchange.reset()
 
     def start(self) -> None:
@@ -319,55 +297,32 @@ class FluidRun:
         if self._log_fh is not None:
             self._log_fh.close()
             self._log_fh = None
-        self._release_comms()
+        release_comms(self.case.path, self.exchange.comms, self.comms_mode)
         return self.proc.returncode
-
-    def _release_comms(self) -> None:
-        """Copy a memory comms directory's files into ``<case>/comms`` and remove it."""
-        comms = self.exchange.comms
-        if self.comms_mode != "memory" or not comms.is_dir():
-            return
-        self.case.comms.mkdir(exist_ok=True)
-        for item in comms.iterdir():
-            if item.is_file() and not item.name.startswith("."):
-                shutil.copy2(item, self.case.comms / item.name)
-        shutil.rmtree(comms, ignore_errors=True)
-        with FoamFile(self.case.path / "system/lumpedPointMovement") as f:
-            f["communication"]["commsDir"] = '"<case>/comms"'
 
     # -- health -----------------------------------------------------------------------
     def _fail(self, cls: type[FluidFailed], message: str) -> None:
         self.finish()
-        fatal = _fatal_message(self.log_path)
+        fatal = fatal_message(self.log_path)
         if fatal:
             message += ": " + fatal
         raise cls(message, self.log_path, log_tail(self.log_path))
 
     def _scan_log(self) -> None:
-        """Read what pimpleFoam logged since the last call and look for trouble."""
-        try:
-            with open(self.log_path, "rb") as fh:
-                fh.seek(self._log_pos)
-                chunk = fh.read()
-        except OSError:
-            return
-        cut = chunk.rfind(b"\n") + 1
-        chunk = chunk[:cut]
-        self._log_pos += cut
-        if b"FOAM FATAL" in chunk:
-            self._fail(FluidFailed, f"pimpleFoam reported a fatal error on {self.case.path}")
-        for m in _COURANT.finditer(chunk):
-            co = _float(m.group(1))
-            self.max_courant_seen = max(self.max_courant_seen, co)
-            if not co <= self.max_courant:
-                self._fail(FluidDiverged, f"Courant number {co:g} exceeds {self.max_courant:g}")
-        for m in _CONTINUITY.finditer(chunk):
-            err = _float(m.group(1))
-            self.max_continuity_seen = max(self.max_continuity_seen, err)
-            if not err <= self.max_continuity:
-                self._fail(
-                    FluidDiverged, f"continuity error {err:g} exceeds {self.max_continuity:g}"
-                )
+        """Read what pimpleFoam logged since the last call and stop on trouble."""
+        problem = self.health.scan()
+        if problem is not None:
+            kind, message = problem
+            cls = FluidDiverged if kind == "diverged" else FluidFailed
+            self._fail(cls, f"{message} on {self.case.path}" if kind == "fatal" else message)
+
+    @property
+    def max_courant_seen(self) -> float:
+        return self.health.max_courant_seen
+
+    @property
+    def max_continuity_seen(self) -> float:
+        return self.health.max_continuity_seen
 
     def _alive(self) -> None:
         assert self.proc is not None
@@ -477,25 +432,5 @@ class FluidRun:
         return self.case.rest_points(), np.zeros(self.n_points)
 
 
-def _fatal_message(log: Path, lines: int = 4) -> str:
-    """The first lines of the last FOAM FATAL ERROR block of a log ("" when none)."""
-    try:
-        text = log.read_text(errors="replace")
-    except OSError:
-        return ""
-    at = text.rfind("FOAM FATAL")
-    if at < 0:
-        return ""
-    body = [ln.strip() for ln in text[at:].splitlines()[1:] if ln.strip()]
-    return " ".join(body[:lines])
-
-
 class _Ended(Exception):
     """pimpleFoam exited normally (internal)."""
-
-
-def _float(b: bytes) -> float:
-    try:
-        return float(b)
-    except ValueError:
-        return math.nan
