@@ -20,3 +20,38 @@ def test_a_growing_oscillation_is_no_limit_cycle():
     t = np.linspace(0.0, 1.0, 5001)
     out = lco_summary(t, np.exp(3 * t) * np.sin(2 * np.pi * 20.0 * t))
     assert not out["reached"] and "limit cycle" in out["reason"]
+
+
+def test_settle_ends_a_run_only_once_tip_and_voltage_repeat():
+    """time.settle's test on a recorded history: an oscillation that overshoots and then
+    decays onto its limit cycle (a growing-only signal could not tell a peak over the
+    transient from one over the steady periods) is steady only once both the tip and the
+    voltage have repeated for so many periods; a voltage still drifting holds the run."""
+    from types import SimpleNamespace
+
+    from beam_solver.coupling.lco import on_limit_cycle
+    from peh_scene import Settle
+
+    f, n_dofs = 24.0, 6
+    t = np.linspace(0.0, 1.0, 4001)
+    # overshoot to 0.15 m at 0.1 s, then an exponential approach to 0.1 m (tau 0.05 s)
+    env = 0.1 + 0.05 * np.exp(-np.clip(t - 0.1, 0.0, None) / 0.05) * (t > 0.1) + 0.0
+    env = np.where(t < 0.1, 0.15 * t / 0.1, env)
+    tip = env * np.sin(2 * np.pi * f * t)
+    d = np.zeros((t.size, n_dofs))
+    d[:, -2] = tip  # transverse DOF of the tip node (normal (0, 1))
+    settle = Settle(periods=4, rtol=0.02)
+
+    def steady_at(t_end, phi, with_circuit=True):
+        k = t <= t_end
+        rec = SimpleNamespace(t=t[k], d=d[k], phi=phi[k], n=int(k.sum()))
+        model = SimpleNamespace(normal=np.array([0.0, 1.0]),
+                                electrode=object() if with_circuit else None)  # fmt: skip
+        return on_limit_cycle(rec, model, settle, since=0.0)
+
+    phi = 300.0 * tip
+    assert not steady_at(0.2, phi)  # still decaying from the overshoot
+    assert steady_at(0.6, phi)  # the overshoot has decayed below 2 % per period
+    drifting = phi * (1.0 + 2.0 * t)  # a voltage that keeps growing
+    assert not steady_at(0.6, drifting)
+    assert steady_at(0.6, drifting, with_circuit=False)  # no circuit: the tip decides
