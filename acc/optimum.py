@@ -15,6 +15,7 @@ from scipy.optimize import minimize_scalar
 
 from ._checks import as_field, as_positive, as_range, as_stations, as_times, is_uniform
 from .criterion import _offset_for_length
+from .params import CircuitConstants
 from .stations import rows_at
 from .steady import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
 from .voltage import DEFAULT_MAX_BYTES, check_circuit, one_way_voltage, response
@@ -158,9 +159,7 @@ def exact_optimum(
     t,
     x,
     Q,
-    theta,
-    c,
-    R,
+    circuit: CircuitConstants,
     min_length: float = 0.0,
     *,
     x2: float | None = None,
@@ -179,9 +178,8 @@ def exact_optimum(
         Stations; both electrode ends are stations.
     Q : (nx, nt) array, rad
         Rotation field (paper layout).
-    theta : float, N m/V
-    c : float, F/m
-    R : float, Ohm
+    circuit : CircuitConstants
+        theta (N m/V), capacitance per length c (F/m), load R (Ohm).
     min_length : float, m
         Shortest admissible electrode.
     x2 : float, m, optional
@@ -207,6 +205,7 @@ def exact_optimum(
     x = as_stations(x)
     Q = as_field(Q, x.size)
     t = as_times(t, Q.shape[1])
+    theta, c, R = circuit.theta, circuit.c, circuit.R
     c = as_positive(c, "c")
     theta, _, Rv = check_circuit(theta, 1.0, R, 1)
     if np.ndim(R) != 0:
@@ -254,8 +253,7 @@ def optimal_resistance(
     Q,
     x1,
     x2,
-    theta,
-    c,
+    circuit: CircuitConstants,
     *,
     bounds: tuple[float, float] = (1.0, 1e9),
     grid: int = 49,
@@ -275,8 +273,8 @@ def optimal_resistance(
     x : (nx,) array, m
     Q : (nx, nt) array, rad
     x1, x2 : float, m
-    theta : float, N m/V
-    c : float, F/m
+    circuit : CircuitConstants
+        theta (N m/V) and capacitance per length c (F/m); its R is not used.
     bounds : (float, float), Ohm
         Search interval.
     grid : int
@@ -295,6 +293,7 @@ def optimal_resistance(
     NotLimitCycleError
         When no load in the interval gives a limit cycle.
     """
+    theta, c = circuit.theta, circuit.c
     x = as_stations(x)
     Q = as_field(Q, x.size)
     t = as_times(t, Q.shape[1])

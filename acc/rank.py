@@ -324,7 +324,7 @@ def rank_study(
         "free": {"min_length": min_length},
     }[study]
     ex = exact_optimum(
-        t, x, Q, theta, c, R, period=T, rtol=rtol, min_periods=min_periods, **constraint
+        t, x, Q, constants, period=T, rtol=rtol, min_periods=min_periods, **constraint
     )
     if ex.n_unsteady:
         notes.append(

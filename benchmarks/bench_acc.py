@@ -125,7 +125,9 @@ def main(argv: list[str] | None = None) -> int:
     ex_holder = {}
 
     def exact():
-        ex_holder["ex"] = acc.exact_optimum(t, x, Q, THETA, C, R, max_bytes=args.max_bytes)
+        ex_holder["ex"] = acc.exact_optimum(
+            t, x, Q, acc.CircuitConstants(THETA, C, R), max_bytes=args.max_bytes
+        )
 
     tasks = {
         "exact_optimum_all_pairs": exact,

@@ -123,7 +123,7 @@ def test_free_study_reports_the_exact_optimum(tmp_path, capsys):
     choice = json.loads((tmp_path / "choice_free.json").read_text())
     assert choice["parameters_not_from_npz"] == []
     assert set(choice["circuit"]["source"].values()) == {"npz"}
-    ex = acc.exact_optimum(T, X, field(), -4e-3, 3e-4, 2e4, min_length=0.08)
+    ex = acc.exact_optimum(T, X, field(), acc.CircuitConstants(-4e-3, 3e-4, 2e4), min_length=0.08)
     rows = {r["kind"]: r for r in read_csv(tmp_path / "ranking_free.csv")}
     exact = rows["exact-voltage"]
     assert (float(exact["x1_m"]), float(exact["x2_m"])) == pytest.approx(ex.by_voltage)

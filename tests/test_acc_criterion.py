@@ -244,7 +244,9 @@ def test_tip_profile_divides_by_the_range_not_by_the_span_to_the_last_station():
             r"ranges\[0\]: needs x1 < x2",
         ),
         (
-            lambda x, Q, t: acc.optimal_resistance(t, x, Q, 0.4, 0.4, -5e-3, 2.6e-4),
+            lambda x, Q, t: acc.optimal_resistance(
+                t, x, Q, 0.4, 0.4, acc.CircuitConstants(-5e-3, 2.6e-4, 1.0)
+            ),
             r"\[x1, x2\].*x1 < x2",
         ),
         # C_p = c (x2 - x1) = 0 given directly

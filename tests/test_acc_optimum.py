@@ -24,7 +24,7 @@ def harmonic_peak(shape_diff, length, w, c, R):
 def test_exact_optimum_matches_the_harmonic_solution_for_every_pair():
     t, x, Q, shape = harmonic_field()
     c, R, w = 1e-3, 50.0, 2 * np.pi * 5.0  # w tau from 0.04 to 1.6 over the pair lengths
-    ex = acc.exact_optimum(t, x, Q, THETA, c, R, rtol=5e-4)
+    ex = acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R), rtol=5e-4)
     i = np.searchsorted(x, ex.x1)
     j = np.searchsorted(x, ex.x2)
     assert ex.x1.size == 41 * 40 // 2 and np.all(ex.steady)
@@ -72,7 +72,9 @@ def test_exact_optimum_equals_a_loop_over_pairs_in_small_blocks(uniform_stations
     )
     c, R = 2.6562e-4, 2e3
     # max_bytes small enough for blocks of one to three pairs
-    ex = acc.exact_optimum(t, x, Q, THETA, c, R, min_length=0.1, max_bytes=3 * 8 * 8 * t.size)
+    ex = acc.exact_optimum(
+        t, x, Q, acc.CircuitConstants(THETA, c, R), min_length=0.1, max_bytes=3 * 8 * 8 * t.size
+    )
     by_v, by_p, table = loop_exact(t, x, Q, c, R, ex.period, min_length=0.1)
     assert ex.by_voltage == by_v and ex.by_power == by_p
     got = {(a, b): (v, p) for a, b, v, p in zip(ex.x1, ex.x2, ex.peak, ex.power, strict=True)}
@@ -85,16 +87,16 @@ def test_exact_optimum_equals_a_loop_over_pairs_in_small_blocks(uniform_stations
 def test_constrained_optima_are_subsets_of_all_pairs():
     t, x, Q, _ = harmonic_field(nx=31, mode=3)
     c, R = 1e-3, 50.0
-    full = acc.exact_optimum(t, x, Q, THETA, c, R)
-    tip = acc.exact_optimum(t, x, Q, THETA, c, R, x2=1.0)
+    full = acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R))
+    tip = acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R), x2=1.0)
     assert np.all(tip.x2 == 1.0) and tip.x1.size == 30
     sel = full.x2 == 1.0
     np.testing.assert_allclose(np.sort(tip.peak), np.sort(full.peak[sel]), rtol=1e-12)
-    fixed = acc.exact_optimum(t, x, Q, THETA, c, R, length=0.2)
+    fixed = acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R), length=0.2)
     np.testing.assert_allclose(fixed.x2 - fixed.x1, 0.2, atol=1e-12)
     assert fixed.x1.size == 25
     with pytest.raises(ValueError, match="x2: must be a station"):
-        acc.exact_optimum(t, x, Q, THETA, c, R, x2=0.99)
+        acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R), x2=0.99)
 
 
 def test_exact_optimum_refuses_a_field_without_limit_cycle():
@@ -102,7 +104,7 @@ def test_exact_optimum_refuses_a_field_without_limit_cycle():
     t = np.arange(0.0, 1.0, 1e-3)
     Q = np.outer(modes.mode_slope(x, 1), np.exp(3 * t) * np.sin(2 * np.pi * 10 * t))
     with pytest.raises(NotLimitCycleError, match="none of the 55 ranges has reached a limit cycle"):
-        acc.exact_optimum(t, x, Q, THETA, 1e-3, 50.0)
+        acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, 1e-3, 50.0))
 
 
 def test_optimal_resistance_of_a_harmonic_motion():
@@ -110,10 +112,12 @@ def test_optimal_resistance_of_a_harmonic_motion():
     t, x, Q, _ = harmonic_field(nx=21, mode=1, f=5.0, t_end=1.6)
     c, w = 2.6562e-4, 2 * np.pi * 5.0
     x1, x2 = 0.3, 0.8
-    R_opt = acc.optimal_resistance(t, x, Q, x1, x2, THETA, c)
+    R_opt = acc.optimal_resistance(t, x, Q, x1, x2, acc.CircuitConstants(THETA, c, 1.0))
     assert R_opt == pytest.approx(1.0 / (w * c * (x2 - x1)), rel=1e-2)
     with pytest.raises(ValueError, match="widen bounds"):
-        acc.optimal_resistance(t, x, Q, x1, x2, THETA, c, bounds=(1.0, 100.0))
+        acc.optimal_resistance(
+            t, x, Q, x1, x2, acc.CircuitConstants(THETA, c, 1.0), bounds=(1.0, 100.0)
+        )
 
 
 @pytest.mark.parametrize("max_rows", [1, 3, 7, 50])

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from acc import load_record
+from acc import CircuitConstants, load_record
 from acc.optimum import optimal_resistance
 from acc.steady import NotLimitCycleError, steady_metrics
 from acc.voltage import voltages
@@ -57,8 +57,9 @@ def summary_rows(conditions, study, study_dir):
                     row[f"{name}_two_way_V"] = float(tw[name]["two_way_peak_V"])
         try:
             rec = load_record(run / "beam.npz", 0.0)
+            circuit = CircuitConstants(rec.theta, rec.c, rec.R)
             row["acc_optimal_R_Ohm"] = optimal_resistance(
-                rec.t, rec.x, rec.Q, acc_["x1_m"], acc_["x2_m"], rec.theta, rec.c
+                rec.t, rec.x, rec.Q, acc_["x1_m"], acc_["x2_m"], circuit
             )
         except (ValueError, NotLimitCycleError) as exc:
             row["acc_optimal_R_Ohm"] = None
