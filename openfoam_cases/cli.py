@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from .foam import time_directories
+from foamlib import FoamCase
 
 __all__ = ["main"]
 
@@ -109,7 +109,7 @@ def _prescribed(args: argparse.Namespace) -> int:
 
 def _written_times(path: Path) -> list[str]:
     """Names of the time directories after 0 that hold a moved mesh."""
-    moved = (d for t, d in time_directories(path) if t > 0)
+    moved = (d.path for d in FoamCase(path) if d.time > 0)
     return [d.name for d in moved if (d / "polyMesh/points").is_file()]
 
 

@@ -17,14 +17,14 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from foamlib import FoamFieldFile, FoamFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 
 from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
 from .case_setup import BuildError, forces_function, install_case, write_coupling
 from .checkmesh import check_mesh
-from .foam import run_utility, time_directories
+from .foam import run_utility
 from .lumped_point import LumpedAxis, lumped_locations
 from .traction import traction_functions
 
@@ -176,9 +176,9 @@ def build_existing(
             dirs_exist_ok=True,
             ignore=shutil.ignore_patterns("processor*", "postProcessing", "log.*", "comms"),
         )
-        for t, d in time_directories(tmp):  # only the initial time is kept
-            if t != 0:
-                shutil.rmtree(d)
+        for d in FoamCase(tmp):  # only the initial time is kept
+            if d.time != 0:
+                shutil.rmtree(d.path)
         if not (tmp / "constant/polyMesh/boundary").is_file():
             say("blockMesh")
             run_utility("blockMesh", tmp)

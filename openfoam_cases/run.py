@@ -30,12 +30,12 @@ from pathlib import Path
 from typing import IO
 
 import numpy as np
-from foamlib import FoamFile
+from foamlib import FoamCase, FoamFile
 
 from .case import FluidCase
 from .comms_place import comms_mode, place_comms, release_comms
 from .exchange import ExchangeTimeout, FileExchange
-from .foam import FoamError, foam_env, log_tail, time_directories
+from .foam import FoamError, foam_env, log_tail
 from .log_health import LogHealth, fatal_message
 from .lumped_point import format_positions
 from .shim import find_shim, warn_no_shim
@@ -239,9 +239,9 @@ class FluidRun:
     def _prepare(self) -> None:
         path = self.case.path
         if self.clean:
-            for t, d in time_directories(path):
-                if t > 0:
-                    shutil.rmtree(d)
+            for d in FoamCase(path):
+                if d.time > 0:
+                    shutil.rmtree(d.path)
             shutil.rmtree(path / "postProcessing", ignore_errors=True)
         if self.end_time is not None:
             with FoamFile(path / "system/controlDict") as f:

@@ -94,9 +94,9 @@ def _read(path: Path) -> Checkpoint:
 
 
 def _fluid_times(case: Path) -> dict[float, Path]:
-    from openfoam_cases.foam import time_directories
+    from foamlib import FoamCase
 
-    return {t: d for t, d in time_directories(case) if t > 0}
+    return {d.time: d.path for d in FoamCase(case) if d.time > 0}
 
 
 def _restart_points(run_dir: Path, dt: float):
