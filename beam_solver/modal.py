@@ -7,6 +7,7 @@ so the open-circuit modes solve (K + theta^2 / C_p b b^T) phi = omega^2 M phi.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,9 +42,36 @@ def modes(model: BeamModel, n: int, open_circuit: bool = False) -> Modes:
         b = el.b[free]
         K = K + (el.theta**2 / el.C_p) * np.outer(b, b)
     w2, vec = sla.eigh(K, M, subset_by_index=[0, n - 1])
+    w2, vec = _refine(K, M, w2, vec)
     shapes = np.zeros((n, model.n_dofs))
     shapes[:, free] = vec.T
     # sign convention: positive transverse tip displacement
     tip = shapes[:, -3:-1] @ model.normal
     shapes *= np.where(tip < 0.0, -1.0, 1.0)[:, None]
     return Modes(np.sqrt(np.maximum(w2, 0.0)) / (2.0 * np.pi), shapes)
+
+
+def _refine(K: np.ndarray, M: np.ndarray, w2: np.ndarray, vec: np.ndarray, steps: int = 2):
+    """Rayleigh-quotient iteration on each pair of the dense solve.
+
+    The dense generalized solve factorises M, whose rotary inertia (7e-8 kg m against
+    rhoA h) makes it ill-conditioned: the lowest frequency came out 1e-4 to 3e-4 off. A
+    shifted solve with K - w2 M per step brings each pair to round-off.
+    """
+    w2, vec = w2.copy(), vec.copy()
+    for k in range(w2.size):
+        x = vec[:, k]
+        for _ in range(steps):
+            try:
+                with warnings.catch_warnings():
+                    # nearly singular by design: the error lies along the eigenvector
+                    warnings.simplefilter("ignore", sla.LinAlgWarning)
+                    y = sla.solve(K - w2[k] * M, M @ x, assume_a="sym")
+            except (sla.LinAlgError, ValueError):
+                break
+            if not np.all(np.isfinite(y)):
+                break
+            x = y / np.sqrt(y @ (M @ y))
+            w2[k] = (x @ (K @ x)) / (x @ (M @ x))
+        vec[:, k] = x
+    return w2, vec

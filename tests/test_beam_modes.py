@@ -52,3 +52,28 @@ def test_modes_cli_prints_json(tmp_path):
     )
     freqs = json.loads(out.stdout)["frequencies_hz"]
     assert len(freqs) == 3 and freqs[0] == pytest.approx(0.896, rel=2e-3)
+
+
+@pytest.mark.parametrize("elements", [6, 116])
+def test_lowest_mode_to_round_off(elements):
+    """Mode 1 against inverse iteration on K0 x = w^2 M x (sparse LU of K, independent of
+    the dense solve): the dense generalized solve alone was 1e-4 to 3e-4 off, from the
+    ill-conditioned M (rotary inertia 7e-8 kg m)."""
+    from scipy.sparse.linalg import splu
+
+    from peh_scene import parse_scene
+
+    model = BeamModel(parse_scene({"beam": {"elements": elements}}))
+    free = model.free
+    K = model.K0[free][:, free].tocsc()
+    M = model.M[free][:, free].tocsc()
+    lu = splu(K)
+    x = np.ones(free.size)
+    for _ in range(60):
+        x = lu.solve(M @ x)
+        x /= np.linalg.norm(x)
+    f_ref = np.sqrt((x @ (K @ x)) / (x @ (M @ x))) / (2 * np.pi)
+    m = modes(model, 3)
+    assert m.frequencies_hz[0] == pytest.approx(f_ref, rel=1e-7)
+    Mf = model.M.toarray()
+    np.testing.assert_allclose(m.shapes @ Mf @ m.shapes.T, np.eye(3), atol=1e-8)

@@ -52,9 +52,13 @@ def test_stiff_circuit_range_is_stable_with_one_time_step():
         out = run(resistance=R, periods=1.5)
         assert out.completed and out.unconverged == 0, (R, out.reason)
         assert np.all(np.isfinite(out.phi))
-        # no growth: the energy never exceeds what the pulse put in (a tenth period in)
-        e = out.energy[out.t > 0.3 / out.f_wet]
-        assert e.max() <= 1.001 * e[0], R
+        # no growth: after the pulse the free vibration only decays (numerical damping,
+        # the load's dissipation); the beam's own energy is no measure here, the added
+        # mass trades kinetic energy with it
+        T = 1.0 / out.f_wet
+        first = np.abs(out.tip[(out.t > 0.2 * T) & (out.t <= 1.2 * T)]).max()
+        last = np.abs(out.tip[out.t > out.t[-1] - 0.5 * T]).max()
+        assert last <= 1.01 * first, R
         peaks[R] = np.abs(out.phi).max()
     # the voltage rises with the load up to its open-circuit value
     assert peaks[10.0] < peaks[1.0e3] < peaks[5.0e4] <= 1.01 * peaks[1.0e7]
