@@ -60,17 +60,14 @@ def on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -
     if keep.sum() < 16:
         return False
     tip = recorder.d[:n, -3:-1][keep] @ model.normal
-    signals = [tip] + ([recorder.phi[:n][keep]] if model.electrode is not None else [])
     try:
         m = steady_metrics(t[keep], tip, rtol=settle.rtol, min_periods=settle.periods)
-        if not m.steady[0]:
-            return False
-        for y in signals[1:]:
-            mv = steady_metrics(
-                t[keep], y, period=m.period, rtol=settle.rtol, min_periods=settle.periods
-            )
-            if not mv.steady[0]:
-                return False
+        if not m.steady[0] or model.electrode is None:
+            return bool(m.steady[0])
+        voltage = recorder.phi[:n][keep]
+        mv = steady_metrics(
+            t[keep], voltage, period=m.period, rtol=settle.rtol, min_periods=settle.periods
+        )
+        return bool(mv.steady[0])
     except NotLimitCycleError:
         return False
-    return True

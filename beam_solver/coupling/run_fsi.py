@@ -61,6 +61,13 @@ def _without_end(dump: dict) -> dict:
     return {**dump, "time": time_}
 
 
+def _holds_this_run(out_dir: Path, scene: Scene) -> bool:
+    """``out_dir`` holds a run of ``scene`` (time.end and time.settle aside)."""
+    before = stored_scene(out_dir / "scene.json")
+    now = _without_end(scene.model_dump(mode="json"))
+    return before is not None and _without_end(before.model_dump(mode="json")) == now
+
+
 def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_changed: bool = False):
     """The run's fluid case and restart point: resume a stopped run of the same scene.
 
@@ -75,8 +82,7 @@ def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_cha
     case_dir = out_dir / "fluid"
     now = scene.model_dump(mode="json")
     if case_dir.exists() and not overwrite:
-        before = stored_scene(scene_file)
-        other = before is None or _without_end(before.model_dump(mode="json")) != _without_end(now)
+        other = not _holds_this_run(out_dir, scene)
         if other and restart_changed:
             return _prepare_case(scene, out_dir, True, say)
         if other:
@@ -129,8 +135,9 @@ def run_fsi(
     call from its last checkpoint. ``stop_after`` ends the run after that many
     committed steps as if it had been killed (for tests of the restart).
     ``warm_start`` (a run directory) starts a new run from that run's last checkpoint
-    (fluid and beam state; the circuit starts uncharged): another electrode or load on
-    an established limit cycle. With ``time.settle`` the run ends once on its limit
+    (fluid and beam state; the voltage where the one-way circuit over the source's motion
+    has it): another electrode, load or neighbouring flow condition on an established
+    limit cycle. With ``time.settle`` the run ends once on its limit
     cycle (counted from the start or the warm start). ``restart_changed`` starts again
     when ``out_dir`` holds a run of another scene (by default that is an error).
     """
@@ -143,11 +150,7 @@ def run_fsi(
     say = (lambda line: tqdm.write(line)) if progress else None
     warm = None
     if warm_start is not None and restart_changed and (out_dir / "fluid").exists():
-        before = stored_scene(out_dir / "scene.json")
-        same = before is not None and _without_end(before.model_dump(mode="json")) == _without_end(
-            scene.model_dump(mode="json")
-        )
-        overwrite = overwrite or not same
+        overwrite = overwrite or not _holds_this_run(out_dir, scene)
     if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
         case, warm, warm_scene = warm_case(scene, out_dir, Path(warm_start), say)
         checkpoint = None
@@ -163,7 +166,8 @@ def run_fsi(
     recorder = Recorder(model, scene.output.stations)
     accelerator = accelerator_for(scene, iface.n)
     if warm is not None:
-        # the source's motion and fluid load, the new circuit uncharged
+        # the source's motion and fluid load; the new circuit at its one-way voltage, the
+        # change of the piezoelectric moment balanced statically
         b = warm.beam
         state = beam.start(
             b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
