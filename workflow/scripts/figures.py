@@ -115,8 +115,8 @@ def main(run_dir, out_dir, choice_files=()):
         rec = {k: data[k] for k in data.files}
     psi_figure(rec, summary, out_dir / "psi.png")
     snapshots_figure(rec, summary, out_dir / "snapshots.png")
-    choices = {json.loads(Path(c).read_text())["study"]: json.loads(Path(c).read_text())
-               for c in choice_files}  # fmt: skip
+    choices = [json.loads(Path(c).read_text()) for c in choice_files]
+    choices = {c["study"]: c for c in choices}
     if "theta" in rec:
         voltage_figure(rec, summary, choices, out_dir / "voltage.png")
     else:

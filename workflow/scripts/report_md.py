@@ -29,9 +29,9 @@ def table(header, rows):
     return lines + [""]
 
 
-def read_csv(path):
+def read_csv(path, delimiter=","):
     with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+        return list(csv.DictReader(f, delimiter=delimiter))
 
 
 def rng(a, b):
@@ -63,7 +63,7 @@ def cost_rows(study_dir, conditions):
             continue
         s = json.loads((run / "summary.json").read_text())
         bench = sorted((d / "benchmarks").glob("*.tsv")) if (d / "benchmarks").is_dir() else []
-        jobs = {b.stem: float(read_csv_tsv(b)[0]["s"]) for b in bench}
+        jobs = {b.stem: float(read_csv(b, delimiter="\t")[0]["s"]) for b in bench}
         c = s.get("coupling", {})
         parts = [c.get(k, 0.0) for k in ("seconds_fluid", "seconds_beam", "seconds_exchange")]
         total = sum(parts) or 1.0
@@ -82,11 +82,6 @@ def cost_rows(study_dir, conditions):
             ]
         )
     return rows
-
-
-def read_csv_tsv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f, delimiter="\t"))
 
 
 def main():
