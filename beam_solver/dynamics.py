@@ -213,24 +213,21 @@ class DynamicBeam:
         return self._trial
 
     def _cut(self, s0: BeamState, dt: float, g1: np.ndarray, cuts: int) -> BeamState:
-        """The step from s0 over dt in two halves, each cut again while Newton fails."""
-        if cuts == 0:
-            return self._newton(s0, dt, g1, None)  # raises with the reason
+        """The step from s0 over dt in two halves, each cut again (``cuts`` levels in all)
+        while Newton fails; the last failure is raised."""
         self.stats.step_cuts += 1
         g_mid = 0.5 * (s0.g + g1)
-        half = []
-        start = s0
+        state = s0
         for g in (g_mid, g1):
             try:
-                part = self._newton(start, 0.5 * dt, g, None)
+                state = self._newton(state, 0.5 * dt, g, None)
             except NewtonError:
-                part = self._cut(start, 0.5 * dt, g, cuts - 1)
-            half.append(part)
-            start = part
-        last = half[-1]
+                if cuts <= 1:
+                    raise
+                state = self._cut(state, 0.5 * dt, g, cuts - 1)
         return BeamState(
-            last.t, last.d, last.v, last.a, last.f, last.g, last.lam, last.phi, last.dphi,
-            s0.step + 1,
+            state.t, state.d, state.v, state.a, state.f, state.g, state.lam, state.phi,
+            state.dphi, s0.step + 1,
         )  # fmt: skip
 
     def _newton(
