@@ -60,10 +60,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar="RUN_DIR",
         default=None,
         help="start from the last checkpoint of the coupled run in RUN_DIR: the same scene "
-        "but for circuit, time and the flow condition (fluid.inlet_velocity, density, "
-        "viscosity), e.g. a new electrode on an established limit cycle, or a neighbouring "
-        "condition; the voltage starts where the one-way circuit over RUN_DIR's motion has "
-        "it. Ignored when DIR already holds this run (it resumes)",
+        "but for circuit, time, the flow condition (fluid.inlet_velocity, density, "
+        "viscosity) and the fluid's solver controls (dt, max_courant, write_interval, "
+        "outer_correctors, outer_tolerance, correctors, ...), e.g. a new electrode on an "
+        "established limit cycle, or a neighbouring condition; the voltage starts where "
+        "the one-way circuit over RUN_DIR's motion has it. Ignored when DIR already "
+        "holds this run (it resumes)",
     )
     modes = sub.add_parser(
         "modes",

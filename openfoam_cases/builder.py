@@ -50,6 +50,7 @@ __all__ = [
     "write_coupling",
     "forces_function",
     "write_controls",
+    "write_solver_controls",
 ]
 
 Progress = Callable[[str], None]
@@ -186,9 +187,7 @@ def write_controls(
         f["startTime"] = 0
         f["stopAt"] = "endTime"
         f["endTime"] = float(end_time)
-        f["deltaT"] = float(fluid.dt)
         f["writeControl"] = "adjustableRunTime"
-        f["writeInterval"] = float(fluid.write_interval)
         f["purgeWrite"] = 0
         f["writeFormat"] = "binary"
         f["writePrecision"] = 10
@@ -196,15 +195,24 @@ def write_controls(
         f["timeFormat"] = "general"
         f["timePrecision"] = 8
         f["runTimeModifiable"] = False
+        f["functions"] = functions
+    with FoamFile(case / "system/fvSchemes") as f:
+        f["ddtSchemes"]["default"] = fluid.ddt
+    write_solver_controls(case, fluid)
+
+
+def write_solver_controls(case: Path, fluid: Fluid) -> None:
+    """The fluid's solver controls: time step, write interval and the PIMPLE loop. A warm
+    start may change these on a copied case (they do not change the mesh or the fields)."""
+    with FoamFile(case / "system/controlDict") as f:
+        f["deltaT"] = float(fluid.dt)
+        f["writeInterval"] = float(fluid.write_interval)
         # adjustableRunTime lands on the write times also with an adaptive step, so the
         # beam checkpoints stay at fluid write times
         f["adjustTimeStep"] = fluid.max_courant is not None
         if fluid.max_courant is not None:
             f["maxCo"] = float(fluid.max_courant)
             f["maxDeltaT"] = float(fluid.dt)
-        f["functions"] = functions
-    with FoamFile(case / "system/fvSchemes") as f:
-        f["ddtSchemes"]["default"] = fluid.ddt
     with FoamFile(case / "system/fvSolution") as f:
         pimple = f["PIMPLE"]
         pimple["nOuterCorrectors"] = int(fluid.outer_correctors)

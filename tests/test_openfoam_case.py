@@ -289,3 +289,26 @@ def test_retarget_sets_every_place_of_the_flow_condition(tiny_case, tmp_path):
     assert FoamFile(case / "system/controlDict")["functions"]["beamForces"]["rhoInf"] == 17.5
     m = Manifest.read(case / MANIFEST_NAME)
     assert (m.inlet_velocity, m.density, m.viscosity) == (10.3, 17.5, 0.2)
+
+
+@needs_openfoam
+def test_solver_controls_rewritten_on_a_copied_case(tiny_case, tmp_path):
+    """A warm start at another time step or outer tolerance rewrites only the solver
+    controls of the copied case; its function objects stay."""
+    import shutil
+
+    from openfoam_cases.builder import write_solver_controls
+
+    case = tmp_path / "case"
+    shutil.copytree(tiny_case.path, case)
+    functions_before = FoamFile(case / "system/controlDict")["functions"].as_dict()
+    scene = tiny_scene(dt=3e-4, outer_correctors=7, outer_tolerance=1e-5, correctors=2,
+                       max_courant=2.5)  # fmt: skip
+    write_solver_controls(case, scene.fluid)
+    cd = FoamFile(case / "system/controlDict")
+    assert (cd["deltaT"], cd["maxDeltaT"], cd["maxCo"]) == (3e-4, 3e-4, 2.5)
+    assert cd["adjustTimeStep"] is True
+    assert cd["functions"].as_dict() == functions_before
+    pimple = FoamFile(case / "system/fvSolution")["PIMPLE"]
+    assert (pimple["nOuterCorrectors"], pimple["nCorrectors"]) == (7, 2)
+    assert pimple["residualControl"]["U"]["tolerance"] == pytest.approx(1e-5)

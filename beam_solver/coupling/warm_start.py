@@ -26,12 +26,26 @@ __all__ = ["WARM_START", "warm_case", "source_moment", "warm_voltage"]
 #: but for the flow condition, which the case is set to anew
 _WARM_SAME = ("beam", "fluid", "coupling", "output", "newton")
 _WARM_CONDITION = ("inlet_velocity", "density", "viscosity")
+#: the fluid's solver controls, which a warm start may change too (they are rewritten on
+#: the copied case; the mesh and the fields stay): e.g. a condition's limit cycle at
+#: another time step or outer tolerance
+_WARM_CONTROLS = (
+    "dt",
+    "max_courant",
+    "write_interval",
+    "outer_correctors",
+    "outer_tolerance",
+    "outer_relative_tolerance",
+    "correctors",
+    "non_orthogonal_correctors",
+)
 
 
 def warm_case(scene: Scene, out_dir: Path, source: Path, say):
     """A new run that starts from the last checkpoint of the run in ``source``: its fluid
     case at that time, its beam state. Everything but the circuit and the time section
-    must be the source's scene. Returns (case, checkpoint, the source's scene)."""
+    must be the source's scene, but for the flow condition and the fluid's solver
+    controls. Returns (case, checkpoint, the source's scene)."""
     from openfoam_cases import FluidCase
     from openfoam_cases.traction import SAMPLER
 
@@ -46,7 +60,7 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
     def same(section):
         a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
         if section == "fluid":  # the flow condition may change (a neighbouring condition)
-            for key in _WARM_CONDITION:
+            for key in _WARM_CONDITION + _WARM_CONTROLS:
                 a.pop(key, None), b.pop(key, None)
         return a == b
 
@@ -54,11 +68,12 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
     if differ:
         raise ValueError(
             f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
-            f"only circuit, time and the flow condition ({', '.join(_WARM_CONDITION)}) "
-            "may change"
+            f"only circuit, time, the flow condition ({', '.join(_WARM_CONDITION)}) "
+            f"and the fluid's solver controls ({', '.join(_WARM_CONTROLS)}) may change"
         )
     new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
-    found = last_checkpoint(source, scene.fluid.dt)
+    new_controls = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONTROLS)
+    found = last_checkpoint(source, before.fluid.dt)
     if found is None:
         raise ValueError(f"warm start: {source} has no checkpoint with its fluid time yet")
     checkpoint, time_dir = found
@@ -102,6 +117,10 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         retarget_condition(
             case_dir, case_dir / time_dir.name, fl.inlet_velocity, fl.density, fl.viscosity
         )
+    if new_controls:
+        from openfoam_cases.builder import write_solver_controls
+
+        write_solver_controls(case_dir, scene.fluid)
     write_json(out_dir / "scene.json", now)
     write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
     if say:
