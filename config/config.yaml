@@ -4,14 +4,23 @@
 # fixed-length study is a circuit solve on the full-coverage psi (no coupled run per
 # range); the ACC choice and the best range of the conditions under `confirm` are re-run
 # two-way, warm-started from the limit cycle. config/paper.yaml runs every range two-way.
+# Two chains of warm starts (warm_start_from), one per core: the two fastest conditions
+# start from rest (a 40 N pulse, about 7 mm at the tip), each of the others from the limit
+# cycle of its neighbour one step faster in its chain. time.span caps a run at 0.8 s from
+# where it starts (time.end is then no cap).
 results: results
 name: flag
 scene: config/scenes/paper_flag.yaml
-set: {circuit.coupling: one_way, circuit.resistance: 5.0e4}
+set:
+  circuit.coupling: one_way
+  circuit.resistance: 5.0e4
+  loads.pulse.force: 40.0
+  time.end: 10.0
+  time.span: 0.8
 accuracy: coarse
 accuracy_levels:
-  coarse: {fluid.mesh: coarse, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
-  medium: {fluid.mesh: medium, fluid.dt: 1.4e-4, coupling.tolerance: 1.0e-4}
+  coarse: {fluid.mesh: coarse, fluid.dt: 4.0e-4, coupling.tolerance: 1.0e-4}
+  medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
   v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5}
@@ -26,6 +35,19 @@ conditions:
   v15p6_r21p5: {fluid.inlet_velocity: 15.6, fluid.density: 21.5}
   v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
   v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
+warm_start_from:
+  # chain 1: v16p8 from rest
+  v15p6_r21p5: v16p8_r17p8
+  v14p2_r18p0: v15p6_r21p5
+  v12p8_r17p2: v14p2_r18p0
+  v11p5_r18p3: v12p8_r17p2
+  v10p8_r21p2: v11p5_r18p3
+  # chain 2: v16p3 from rest
+  v15p0_r20p0: v16p3_r19p0
+  v13p4_r20p6: v15p0_r20p0
+  v12p1_r18p7: v13p4_r20p6
+  v11p0_r19p5: v12p1_r18p7
+  v10p3_r17p5: v11p0_r19p5
 studies: [tip, length]
 confirm: [v15p0_r20p0]
 warm_periods: 12

@@ -48,12 +48,17 @@ class FileExchange:
     Parameters
     ----------
     comms : the comms directory (created by the case builder)
-    poll : seconds between checks while waiting
+    poll : seconds between the first checks while waiting
+    max_poll : the longest wait between checks: the interval grows from ``poll`` to this,
+        so a long turn of OpenFOAM's costs tens of wake-ups, not thousands (a 50 us poll
+        held 20-30 % of a core, which a second run on the machine then lacked), while a
+        hand-over is seen within ``max_poll``
     """
 
-    def __init__(self, comms: Path, poll: float = 5e-5):
+    def __init__(self, comms: Path, poll: float = 5e-5, max_poll: float = 1e-3):
         self.comms = Path(comms)
         self.poll = poll
+        self.max_poll = max_poll
         self.lock = self.comms / LOCK
         self.forces_path = self.comms / FORCES
         self.positions_path = self.comms / POSITIONS
@@ -113,7 +118,7 @@ class FileExchange:
         alive : called between polls; raises when OpenFOAM has failed
         timeout : s
         expected : s that OpenFOAM's turn is expected to take: most of it is slept in
-            one go, the rest polled every ``poll`` s (short latency, few wake-ups)
+            one go, the rest polled from every ``poll`` s to every ``max_poll`` s
 
         Raises
         ------
@@ -124,6 +129,7 @@ class FileExchange:
         checks = 0
         if expected > 0 and self._handed_over:
             time.sleep(0.8 * expected)
+        pause = self.poll
         while True:
             out = self._try_read()
             if out is not None:
@@ -136,7 +142,8 @@ class FileExchange:
                     f"{self.comms}: no forces from OpenFOAM within {timeout:g} s "
                     f"(lock {'present' if self.lock.exists() else 'absent'})"
                 )
-            time.sleep(self.poll)
+            time.sleep(pause)
+            pause = min(1.5 * pause, self.max_poll)
 
     def send(self, positions_text: str) -> None:
         """Write ``positions.in`` and hand the turn to OpenFOAM."""

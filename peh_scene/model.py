@@ -183,6 +183,12 @@ class Time(Section):
         description="time step, s (structure-only scenes; a coupled scene takes fluid.dt)",
     )
     end: PositiveFloat = Field(description="end time, s")
+    span: PositiveFloat | None = Field(
+        default=None,
+        description="coupled runs: the longest a run goes from where it starts, s (a warm "
+        "start from another run's limit cycle starts late); it ends at the earlier of end "
+        "and its start + span (none: at end)",
+    )
     rho_inf: Annotated[float, Field(ge=0.0, le=1.0)] = Field(
         default=0.8, description="spectral radius at infinite frequency (generalized-alpha)"
     )

@@ -52,11 +52,11 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
 
 
 #: time fields that may change between a run and its resumption (extending it)
-_RESUMABLE_TIME = ("end", "settle")
+_RESUMABLE_TIME = ("end", "span", "settle")
 
 
 def _without_end(dump: dict) -> dict:
-    """A scene dump without time.end and time.settle: extending a run is resuming it."""
+    """A scene dump without time.end, span and settle: extending a run is resuming it."""
     time_ = {k: v for k, v in (dump.get("time") or {}).items() if k not in _RESUMABLE_TIME}
     return {**dump, "time": time_}
 
@@ -118,6 +118,14 @@ def _write_table(path: Path, table: list[dict]) -> None:
         writer.writeheader()
         writer.writerows(table)
     write_text(path, buf.getvalue())
+
+
+def _end_time(scene: Scene, start: float) -> float:
+    """Where the run ends at the latest: time.end, or sooner by time.span from ``start``
+    (0, or the warm start's time; the recorder's first sample, also when resumed)."""
+    if scene.time.span is None:
+        return scene.time.end
+    return min(scene.time.end, start + scene.time.span)
 
 
 def run_fsi(
@@ -187,8 +195,9 @@ def run_fsi(
     # progress in simulated seconds: with an adaptive fluid step the step count is unknown
     first = beam.checkpoint()  # the start, or the state resumed from
     done = first.step
+    end_time = _end_time(scene, float(recorder.t[0]))
     bar = tqdm(
-        total=scene.time.end,
+        total=end_time,
         initial=first.t,
         desc="fsi",
         unit="s",
@@ -218,7 +227,7 @@ def run_fsi(
     tic = time.perf_counter()
     fluid = FluidRun(
         case,
-        end_time=scene.time.end,
+        end_time=end_time,
         n_outer=scene.fluid.outer_correctors,
         clean=checkpoint is None and warm is None,
     )

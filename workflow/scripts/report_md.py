@@ -217,6 +217,7 @@ def main():
     else:
         (results / "report.incomplete.md").unlink(missing_ok=True)
     tmp = out.with_suffix(".md.partial")
+    tmp.parent.mkdir(parents=True, exist_ok=True)  # a study that failed before any output
     tmp.write_text("\n".join(L) + "\n")
     tmp.replace(out)
     print(f"wrote {out}")
