@@ -1,10 +1,5 @@
-"""Writing result files atomically: all of them or none.
-
-Each file is first written in full to a hidden temporary name in the target
-directory, flushed to disk, and only then renamed onto its final name (``os.replace``
-is atomic on one file system). A failure before the renames removes the temporary
-files, so a reader never sees a half-written result.
-"""
+"""Result files of the criterion as bytes (CSV, JSON, figures), written all or none by
+``peh_io.write_files``."""
 
 from __future__ import annotations
 
@@ -12,43 +7,11 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Mapping, Sequence
-from pathlib import Path
+
+from peh_io import write_files
 
 __all__ = ["write_files", "csv_bytes", "json_bytes", "figure_bytes"]
-
-
-def write_files(directory, files: Mapping[str, bytes]) -> list[Path]:
-    """Write ``{name: content}`` into ``directory`` (created if needed), atomically.
-
-    Returns
-    -------
-    list of Path
-        The final paths, in the order given.
-    """
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    temps: list[tuple[str, Path]] = []
-    try:
-        for name, content in files.items():
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=directory)
-            temps.append((name, Path(tmp)))
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(content)
-                fh.flush()
-                os.fsync(fh.fileno())
-        finals = []
-        for name, tmp in temps:
-            final = directory / name
-            os.replace(tmp, final)
-            finals.append(final)
-        return finals
-    finally:
-        for _, tmp in temps:
-            if tmp.exists():
-                tmp.unlink()
 
 
 def _cell(value) -> str:

@@ -21,9 +21,11 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from peh_io import write_text
+
 from .lumped_point import ForcesOut, MotionFormatError, read_forces
 
-__all__ = ["FileExchange", "ExchangeTimeout", "atomic_write"]
+__all__ = ["FileExchange", "ExchangeTimeout"]
 
 LOCK = "OpenFOAM.lock"
 FORCES = "forces.out"
@@ -32,14 +34,6 @@ POSITIONS = "positions.in"
 
 class ExchangeTimeout(TimeoutError):
     """OpenFOAM did not hand over within the allowed time."""
-
-
-def atomic_write(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that a reader sees the old file or the new, never half."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
 
 
 class FileExchange:
@@ -80,7 +74,7 @@ class FileExchange:
         self.comms.mkdir(parents=True, exist_ok=True)
         for name in (LOCK, FORCES, POSITIONS, "movement.log"):
             (self.comms / name).unlink(missing_ok=True)
-        atomic_write(self.lock, "status=openfoam\n")
+        write_text(self.lock, "status=openfoam\n")
         self._last = None
         self._handed_over = True
 
@@ -147,13 +141,13 @@ class FileExchange:
 
     def send(self, positions_text: str) -> None:
         """Write ``positions.in`` and hand the turn to OpenFOAM."""
-        atomic_write(self.positions_path, positions_text)
+        write_text(self.positions_path, positions_text)
         self._handed_over = True
-        atomic_write(self.lock, "status=openfoam\n")
+        write_text(self.lock, "status=openfoam\n")
         if self.record:
             self.sent_at.append(time.time())
 
     def done(self) -> None:
         """Tell OpenFOAM that we are finished (``status=done`` in the lock)."""
         if self.comms.is_dir():
-            atomic_write(self.lock, "status=done\n")
+            write_text(self.lock, "status=done\n")

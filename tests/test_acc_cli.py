@@ -11,7 +11,6 @@ import pytest
 import acc
 from acc import modes
 from acc.cli import build_parser, main
-from acc.output import write_files
 
 X = np.linspace(0.12, 0.7, 59)  # 1 cm stations: 0.1 m electrodes end on stations
 T = np.arange(0.0, 1.2, 5e-4)
@@ -271,14 +270,6 @@ def test_bad_option_values_exit_2(tmp_path):
         with pytest.raises(SystemExit) as info:
             main(["rank", "x.npz", "--study", "tip", "--out", str(tmp_path), *bad])
         assert info.value.code == 2
-
-
-def test_write_files_leaves_nothing_when_a_write_fails(tmp_path):
-    with pytest.raises(TypeError):
-        write_files(tmp_path, {"a.csv": b"1\n", "b.json": "not bytes"})
-    assert list(tmp_path.iterdir()) == []
-    paths = write_files(tmp_path, {"a.csv": b"1\n"})
-    assert [p.name for p in tmp_path.iterdir()] == ["a.csv"] and paths[0].read_bytes() == b"1\n"
 
 
 def test_an_unsettled_range_stays_unranked_and_the_study_goes_on():

@@ -11,7 +11,7 @@ import pytest
 from foamlib import FoamFile
 from numpy.testing import assert_allclose
 
-from openfoam_cases.exchange import FileExchange, atomic_write
+from openfoam_cases.exchange import FileExchange
 from openfoam_cases.lumped_point import (
     LumpedAxis,
     MotionFormatError,
@@ -152,13 +152,6 @@ def test_exchange_hand_over_with_fake_openfoam(tmp_path, gap):
     assert [float(s.split("((")[1].split()[0]) for s in seen] == [0, 1, 2, 3, 4]
     ex.done()
     assert (tmp_path / "OpenFOAM.lock").read_text().strip() == "status=done"
-
-
-def test_atomic_write_replaces(tmp_path):
-    p = tmp_path / "x"
-    atomic_write(p, "a")
-    atomic_write(p, "b")
-    assert p.read_text() == "b" and sorted(x.name for x in tmp_path.iterdir()) == ["x"]
 
 
 def test_patch_sample_reader_matches_pyvista():

@@ -8,6 +8,8 @@ import subprocess
 import warnings
 from pathlib import Path
 
+from peh_io import atomic_path
+
 __all__ = ["ShimError", "shim_path", "build_shim", "find_shim", "warn_no_shim"]
 
 SOURCE = "fastsleep.c"
@@ -41,19 +43,16 @@ def build_shim(target: Path | None = None, compiler: str | None = None) -> Path:
     cc = compiler or os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
     if cc is None:
         raise ShimError("no C compiler found (set CC, or install gcc)")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(target.name + f".tmp{os.getpid()}")
     src = Path(__file__).parent / SOURCE
-    proc = subprocess.run(
-        [cc, "-shared", "-fPIC", "-O2", "-o", str(tmp), str(src)],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    if proc.returncode != 0:
-        tmp.unlink(missing_ok=True)
-        raise ShimError(f"{cc} failed on {SOURCE} (exit {proc.returncode}):\n{proc.stderr}")
-    os.replace(tmp, target)
+    with atomic_path(target) as tmp:
+        proc = subprocess.run(
+            [cc, "-shared", "-fPIC", "-O2", "-o", str(tmp), str(src)],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        if proc.returncode != 0:
+            raise ShimError(f"{cc} failed on {SOURCE} (exit {proc.returncode}):\n{proc.stderr}")
     return target
 
 

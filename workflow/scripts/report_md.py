@@ -13,6 +13,8 @@ import csv
 import json
 from pathlib import Path
 
+from peh_io import write_text
+
 
 def fmt(v, spec=".4g"):
     if v in (None, ""):
@@ -216,10 +218,7 @@ def main():
         out = results / "report.incomplete.md"
     else:
         (results / "report.incomplete.md").unlink(missing_ok=True)
-    tmp = out.with_suffix(".md.partial")
-    tmp.parent.mkdir(parents=True, exist_ok=True)  # a study that failed before any output
-    tmp.write_text("\n".join(L) + "\n")
-    tmp.replace(out)
+    write_text(out, "\n".join(L) + "\n")
     print(f"wrote {out}")
 
 
