@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from . import __version__
+from .options import RankOptions, option_errors
 from .output import csv_bytes, figure_bytes, json_bytes, write_files
 from .params import CircuitConstants
-from .rank import COLUMNS, PAPER_COVERAGES, PAPER_X_MID, STUDIES, Ranking, rank_study
+from .rank import COLUMNS, STUDIES, Ranking, rank_study
 from .record import PsiRecord, load_record
 
 __all__ = ["main", "build_parser"]
@@ -47,38 +49,10 @@ Exit status: 0 on success, 1 when the input or its signal cannot be used (one li
 stderr says why), 2 on a bad command line."""
 
 
-def _finite(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return v
-
-
-def _positive(text: str) -> float:
-    v = _finite(text)
-    if v <= 0.0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
-    return v
-
-
-def _fraction(text: str) -> float:
-    v = _finite(text)
-    if not 0.0 < v < 1.0:
-        raise argparse.ArgumentTypeError(f"must lie in (0, 1), got {text!r}")
-    return v
-
-
-def _count(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
-    return v
+def _default(name: str) -> str:
+    field = RankOptions.model_fields[name]
+    value = field.default_factory() if field.default_factory else field.default
+    return " ".join(f"{v:g}" for v in value) if isinstance(value, list) else f"{value:g}"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -109,7 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rank.add_argument(
         "--clamp-x",
-        type=_finite,
+        type=str,
         default=None,
         metavar="M",
         help="axial coordinate of the clamp, m; used as x = clamp_x + s when the "
@@ -117,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rank.add_argument(
         "--theta",
-        type=_finite,
+        type=str,
         default=None,
         metavar="NM_PER_V",
         help="coupling theta = e31 b (hS + hP), N m/V; overrides the npz value "
@@ -125,7 +99,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rank.add_argument(
         "--capacitance",
-        type=_positive,
+        type=str,
         default=None,
         metavar="F_PER_M",
         help="capacitance per electrode length c = 2 b eps33 / hP, F/m; overrides "
@@ -133,58 +107,52 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rank.add_argument(
         "--resistance",
-        type=_positive,
+        type=str,
         default=None,
         metavar="OHM",
         help="load resistance R, Ohm; overrides the npz value (required when the npz has none)",
     )
     rank.add_argument(
         "--length",
-        type=_positive,
-        default=0.1,
+        type=str,
         metavar="M",
         help="electrode length of the 'length' study, m; both ends must be "
-        "stations for Algorithm 2 (default 0.1)",
+        f"stations for Algorithm 2 (default {_default('length')})",
     )
     rank.add_argument(
         "--x-mid",
-        type=_finite,
+        type=str,
         nargs="+",
-        default=list(PAPER_X_MID),
         metavar="M",
         help="electrode centres of the 'length' study, m (default the paper's 20 "
         "values 0.17 ... 0.65)",
     )
     rank.add_argument(
         "--coverage",
-        type=_positive,
+        type=str,
         nargs="+",
-        default=list(PAPER_COVERAGES),
         metavar="PCT",
         help="coverages of the 'tip' study, percent of the beam length from the "
         "tip (default 10 15 ... 100)",
     )
     rank.add_argument(
         "--min-length",
-        type=_positive,
-        default=0.05,
+        type=str,
         metavar="M",
-        help="shortest electrode of the 'free' study, m (default 0.05; a choice, "
-        "the paper gives none)",
+        help="shortest electrode of the 'free' study, m (default "
+        f"{_default('min_length')}; a choice, the paper gives none)",
     )
     rank.add_argument(
         "--rtol",
-        type=_fraction,
-        default=0.02,
+        type=str,
         help="limit-cycle test: peak |phi| and RMS of the last periods must agree "
-        "to this relative tolerance (default 0.02)",
+        f"to this relative tolerance, in (0, 1) (default {_default('rtol')})",
     )
     rank.add_argument(
         "--min-periods",
-        type=_count,
-        default=3,
+        type=str,
         metavar="N",
-        help="limit-cycle test: steady whole periods required (default 3)",
+        help=f"limit-cycle test: steady whole periods required (default {_default('min_periods')})",
     )
     rank.add_argument(
         "--figure-format",
@@ -195,7 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _constants(record: PsiRecord, args) -> tuple[CircuitConstants, dict[str, str]]:
+def _constants(record: PsiRecord, args: RankOptions) -> tuple[CircuitConstants, dict[str, str]]:
     values, sources = {}, {}
     missing = []
     for key, flag, option, stored in (
@@ -271,31 +239,31 @@ def _choice(
     }
 
 
-def _rank(args) -> int:
+def _rank(args, opt: RankOptions) -> int:
     from .figure import ranking_figure  # matplotlib only when a figure is drawn
 
     start = time.perf_counter()
-    record = load_record(args.npz, args.clamp_x)
-    constants, sources = _constants(record, args)
+    record = load_record(args.npz, opt.clamp_x)
+    constants, sources = _constants(record, opt)
     ranking = rank_study(
-        args.study,
+        opt.study,
         record.t,
         record.x,
         record.Q,
         constants,
-        length=args.length,
-        x_mid=args.x_mid,
-        coverages=args.coverage,
-        min_length=args.min_length,
-        rtol=args.rtol,
-        min_periods=args.min_periods,
+        length=opt.length,
+        x_mid=opt.x_mid,
+        coverages=opt.coverage,
+        min_length=opt.min_length,
+        rtol=opt.rtol,
+        min_periods=opt.min_periods,
     )
     table = csv_bytes(COLUMNS, [r.as_dict() for r in ranking.rows])
     figure = figure_bytes(ranking_figure(ranking), fmt=args.figure_format)
     choice = json_bytes(
-        _choice(ranking, record, constants, sources, args.clamp_x, time.perf_counter() - start)
+        _choice(ranking, record, constants, sources, opt.clamp_x, time.perf_counter() - start)
     )
-    s = args.study
+    s = opt.study
     paths = write_files(
         args.out,
         {
@@ -313,11 +281,26 @@ def _rank(args) -> int:
     return 0
 
 
+def _options(parser: argparse.ArgumentParser, args) -> RankOptions:
+    """The command line's values checked by ``RankOptions``; a refused one exits with 2."""
+    given = {
+        name: getattr(args, name)
+        for name in RankOptions.model_fields
+        if getattr(args, name, None) is not None
+    }
+    try:
+        return RankOptions(**given)
+    except ValidationError as exc:
+        parser.error("; ".join(option_errors(exc)))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    options = _options(parser, args)
     try:
-        return _rank(args)
+        return _rank(args, options)
     except (ValueError, OSError) as exc:  # RecordError and NotLimitCycleError are ValueErrors
         msg = " ".join(str(exc).split())
         print(f"python -m acc {args.command}: error: {msg}", file=sys.stderr)

@@ -291,3 +291,13 @@ def test_an_unsettled_range_stays_unranked_and_the_study_goes_on():
     assert unranked and all(0.5 * (r.x1 + r.x2) > 0.55 for r in unranked)
     assert all(r.rank_voltage > len(ranking.rows) - len(unranked) for r in unranked)
     assert any(n.startswith("left unranked") for n in ranking.notes)
+
+
+def test_every_refused_option_is_named_with_its_value(tmp_path, capsys):
+    bad = ["--rtol", "2", "--coverage", "50", "120", "--capacitance", "-1e-4", "--length", "inf"]
+    with pytest.raises(SystemExit) as info:
+        main(["rank", "x.npz", "--study", "tip", "--out", str(tmp_path), *bad])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    for named in ("--rtol", "'2'", "--coverage", "'120'", "--capacitance", "--length", "'inf'"):
+        assert named in err, named
