@@ -294,7 +294,7 @@ def test_an_unsettled_range_stays_unranked_and_the_study_goes_on():
 
 
 def test_every_refused_option_is_named_with_its_value(tmp_path, capsys):
-    bad = ["--rtol", "2", "--coverage", "50", "120", "--capacitance", "-1e-4", "--length", "inf"]
+    bad = ["--rtol", "2", "--coverage", "50", "120", "--capacitance=-1e-4", "--length", "inf"]
     with pytest.raises(SystemExit) as info:
         main(["rank", "x.npz", "--study", "tip", "--out", str(tmp_path), *bad])
     assert info.value.code == 2
