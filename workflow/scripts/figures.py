@@ -98,10 +98,14 @@ def flow_figure(case_dir, path):
     mesh["vorticity_z"] = mesh["vorticity"][:, 2]
     lim = float(np.percentile(np.abs(mesh["vorticity_z"]), 98)) or 1.0
     p = pv.Plotter(off_screen=True, window_size=(1400, 420))
+    bar = {"title": "vorticity (1/s)", "vertical": True, "position_x": 0.92, "position_y": 0.1,
+           "height": 0.8, "width": 0.04}  # fmt: skip
     p.add_mesh(mesh, scalars="vorticity_z", cmap="RdBu_r", clim=(-lim, lim),
-               scalar_bar_args={"title": "vorticity (1/s)"})  # fmt: skip
+               scalar_bar_args=bar)  # fmt: skip
     p.view_xy()
-    p.camera.zoom(1.6)
+    # the channel fills the picture left of the colour bar
+    p.camera.tight(padding=0.02, adjust_render_window=False)
+    p.camera.zoom(0.84)
     p.add_text(f"t = {reader.time_values[-1]:.3f} s", font_size=10)
     p.screenshot(str(path))
     p.close()
