@@ -94,16 +94,20 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps(out))
             return 0
         if args.command == "fsi":
-            from .coupling.run_fsi import run_fsi
+            from .coupling.run_fsi import RunStopped, run_fsi
 
-            summary = run_fsi(
-                scene,
-                args.out,
-                progress=not args.quiet,
-                overwrite=args.overwrite,
-                warm_start=args.warm_start,
-                restart_changed=args.restart_changed,
-            )
+            try:
+                summary = run_fsi(
+                    scene,
+                    args.out,
+                    progress=not args.quiet,
+                    overwrite=args.overwrite,
+                    warm_start=args.warm_start,
+                    restart_changed=args.restart_changed,
+                )
+            except RunStopped as exc:  # which step, the cause, the remedy
+                print(f"{args.scene}: {exc}", file=sys.stderr)
+                return 1
             print(json.dumps(summary["coupling"]))
             if scene.time.settle is not None and summary["stopped"] != "limit cycle":
                 lco = summary["lco"]
@@ -124,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     except (NewtonError, ValueError) as exc:
         print(f"{args.scene}: {exc}", file=sys.stderr)
         return 1
+
 
 
 if __name__ == "__main__":

@@ -114,3 +114,32 @@ def test_a_run_from_before_a_new_scene_field_still_resumes(tmp_path):
     longer["fluid"] = {**SCENE["fluid"], "ddt": "Euler"}
     resumed = run_fsi(parse_scene(longer), tmp_path / "run", progress=False)
     assert resumed["resumed_from"] == pytest.approx(0.005)
+
+
+def test_a_failed_step_stops_the_run_naming_step_cause_and_remedy(tmp_path, capsys):
+    """A coupled run that cannot go on (here: the coupling cannot converge in one outer
+    corrector, and the scene says error) ends with one message naming the step, the cause
+    and the remedy; its checkpoints stay and no pimpleFoam is left."""
+    import subprocess
+    import sys
+
+    import yaml
+
+    data = {**SCENE, "fluid": {**SCENE["fluid"], "outer_correctors": 1}}
+    data["coupling"] = {"tolerance": 1.0e-9, "on_max_iterations": "error"}
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(data))
+    proc = subprocess.run(
+        [sys.executable, "-m", "beam_solver", "fsi", str(path), "--out", str(tmp_path / "r"),
+         "--quiet"], capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    import re
+
+    named = r"stopped in step \d+ \(after t = [0-9.e-]+ s; largest tip rotation"
+    assert re.search(named, proc.stderr)
+    assert "remedy: the coupling did not converge" in proc.stderr
+    assert "outer_correctors (now 1)" in proc.stderr
+    left = subprocess.run(["pgrep", "-f", str(tmp_path)], capture_output=True, text=True)
+    assert left.stdout.strip() == ""

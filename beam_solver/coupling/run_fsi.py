@@ -23,17 +23,23 @@ from tqdm import tqdm
 
 from peh_scene import Scene, stored_scene
 
-from ..dynamics import DynamicBeam
+from ..dynamics import DynamicBeam, NewtonError
 from ..initial import initial_displacement
 from ..loads import SceneLoads
 from ..model import BeamModel
 from ..output import write_json, write_npz, write_text
 from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
-from .driver import CouplingDriver
+from .driver import CouplingDriver, CouplingError
 from .interface import InterfaceMap
 from .lco import Settled, lco_summary, on_limit_cycle
-from .restart import CHECKPOINTS, CheckpointWriter, latest_restart, prune_checkpoints
+from .restart import (
+    CHECKPOINTS,
+    CheckpointWriter,
+    latest_checkpoint_time,
+    latest_restart,
+    prune_checkpoints,
+)
 from .warm_start import WARM_START, source_moment, warm_case, warm_voltage
 
 __all__ = ["accelerator_for", "run_fsi"]
@@ -120,6 +126,32 @@ def _write_table(path: Path, table: list[dict]) -> None:
     write_text(path, buf.getvalue())
 
 
+class RunStopped(RuntimeError):
+    """A coupled run stopped on a failure: which step, the cause and what to change. Its
+    checkpoints stay (the last one is named); a run of the same scene resumes from it."""
+
+
+def _remedy(exc: Exception, scene: Scene) -> str:
+    from openfoam_cases import FluidDiverged, FluidFailed
+
+    text = str(exc)
+    if isinstance(exc, FluidDiverged) or "negative" in text.lower():
+        return (
+            f"the flow or its mesh broke down: try a smaller fluid.dt (now {scene.fluid.dt:g} s) "
+            "or fluid.max_courant, or fluid.mesh_motion: sbr_stress (keeps the cells valid to "
+            "larger tip rotations, at about three times the outer correctors); warm-start the "
+            "changed run from this run's last checkpoint (--warm-start DIR) to keep what is done"
+        )
+    if isinstance(exc, FluidFailed):
+        return "pimpleFoam stopped: see the end of its log below"
+    if isinstance(exc, CouplingError):
+        return (
+            "the coupling did not converge: a smaller fluid.dt, more fluid.outer_correctors "
+            f"(now {scene.fluid.outer_correctors}) or coupling.on_max_iterations: warn"
+        )
+    return "the beam's Newton iteration failed: a smaller fluid.dt, or more newton.max_iterations"
+
+
 def _end_time(scene: Scene, start: float) -> float:
     """Where the run ends at the latest: time.end, or sooner by time.span from ``start``
     (0, or the warm start's time; the recorder's first sample, also when resumed)."""
@@ -149,7 +181,7 @@ def run_fsi(
     cycle (counted from the start or the warm start). ``restart_changed`` starts again
     when ``out_dir`` holds a run of another scene (by default that is an error).
     """
-    from openfoam_cases import FluidRun
+    from openfoam_cases import FluidFailed, FluidRun
 
     if scene.fluid is None or scene.time is None:
         raise ValueError("fluid: a coupled run needs a fluid and a time section")
@@ -253,6 +285,21 @@ def run_fsi(
         settled = True
         if say:
             say(f"on its limit cycle at t = {beam.checkpoint().t:.4g} s: stopping")
+    except (FluidFailed, CouplingError, NewtonError) as exc:
+        last = beam.checkpoint()
+        tip_rotation = float(np.max(np.abs(recorder.d[: recorder.n, -1])))
+        kept = latest_checkpoint_time(out_dir)
+        cause = str(exc).split("\n")[0]
+        lines = [
+            f"stopped in step {last.step + 1} (after t = {last.t:.6g} s; largest tip rotation "
+            f"so far {tip_rotation:.3g} rad): {cause}",
+            f"remedy: {_remedy(exc, scene)}",
+        ]
+        if kept is not None:
+            lines.append(f"checkpoint kept: t = {kept:g} s in {out_dir}")
+        if getattr(exc, "tail", ""):
+            lines.append(exc.tail)
+        raise RunStopped("\n".join(lines)) from exc
     finally:
         fluid.finish()
         bar.close()
