@@ -156,6 +156,37 @@ def wrongly_oriented(log: Path) -> int:
     return sum(int(m) for m in _ORIENTED.findall(text[text.rfind("Checking geometry...") :]))
 
 
+def worst_mesh(case: Path) -> dict:
+    """checkMesh of every written time after 0: the worst non-orthogonality, skewness and
+    smallest volume, the wrongly oriented faces summed, the times that failed a check, and
+    whether the mesh stayed valid (no wrongly oriented face, non-orthogonality below 80
+    degrees, positive volumes)."""
+    worst = {"non_ortho": 0.0, "skewness": 0.0, "oriented": 0, "min_volume": np.inf}
+    failed, times = [], 0
+    for t in sorted((p.name for p in Path(case).iterdir() if _is_time(p.name)), key=float):
+        if float(t) == 0.0:
+            continue
+        rep = check_mesh(case, t)
+        times += 1
+        worst["non_ortho"] = max(worst["non_ortho"], rep.max_non_orthogonality)
+        worst["skewness"] = max(worst["skewness"], rep.max_skewness)
+        worst["oriented"] += wrongly_oriented(rep.log)
+        worst["min_volume"] = min(worst["min_volume"], rep.min_volume)
+        if not rep.ok:
+            failed.append(t)
+    return {
+        "checked_times": times,
+        "max_non_orthogonality": worst["non_ortho"],
+        "max_skewness": worst["skewness"],
+        "wrongly_oriented_faces": worst["oriented"],
+        "min_volume": float(worst["min_volume"]),
+        "checkmesh_failed_times": " ".join(failed),
+        "mesh_valid": bool(
+            worst["oriented"] == 0 and worst["non_ortho"] < 80.0 and worst["min_volume"] > 0
+        ),
+    }
+
+
 def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
     scene = parse_scene(
         {
@@ -211,33 +242,7 @@ def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
         row.update(completed=False, error=str(exc).splitlines()[0][:300])
         row.update(log_outer_loop(case.path / "log.pimpleFoam", ramp))
     row["wall_s"] = time.perf_counter() - tic
-    worst = {
-        "non_ortho": 0.0,
-        "skewness": 0.0,
-        "oriented": 0,
-        "min_volume": np.inf,
-        "failed_times": [],
-    }
-    for t in sorted((p.name for p in case.path.iterdir() if _is_time(p.name)), key=float):
-        if float(t) == 0.0:
-            continue
-        rep = check_mesh(case.path, t)
-        worst["non_ortho"] = max(worst["non_ortho"], rep.max_non_orthogonality)
-        worst["skewness"] = max(worst["skewness"], rep.max_skewness)
-        worst["oriented"] += wrongly_oriented(rep.log)
-        worst["min_volume"] = min(worst["min_volume"], rep.min_volume)
-        if not rep.ok:
-            worst["failed_times"].append(t)
-    row.update(
-        max_non_orthogonality=worst["non_ortho"],
-        max_skewness=worst["skewness"],
-        wrongly_oriented_faces=worst["oriented"],
-        min_volume=float(worst["min_volume"]),
-        checkmesh_failed_times=" ".join(worst["failed_times"]),
-        mesh_valid=bool(
-            worst["oriented"] == 0 and worst["non_ortho"] < 80.0 and worst["min_volume"] > 0
-        ),
-    )
+    row.update(worst_mesh(case.path))
     if not args.keep and row["completed"]:
         shutil.rmtree(case.path, ignore_errors=True)
     return row

@@ -5,7 +5,9 @@
 For each condition: finished (summary.json) or how far its last checkpoint got, steps,
 coupling iterations and outer correctors a step, the wall time of the steps by part
 (fluid, beam, exchange, accelerator), the tip's amplitude over the last 50 ms and the
-largest tip rotation so far. Writes <out>.csv and <out>.json.
+largest tip rotation so far; where it started (rest or a neighbour's limit cycle), the
+simulated span and periods, the job's wall and CPU time; with --mesh the worst mesh
+quality over its written times (checkMesh). Writes <out>.csv and <out>.json.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ def _latest_checkpoint(run: Path) -> Path | None:
     return max(found)[1] if found else None
 
 
-def condition_row(cond_dir: Path) -> dict | None:
+def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
     run = cond_dir / "fsi"
     ck = _latest_checkpoint(run)
     if ck is None:
@@ -66,14 +68,25 @@ def condition_row(cond_dir: Path) -> dict | None:
         "tip_range_last_50ms_m": float(np.ptp(d[late, -2])),
         "tip_rotation_max_rad": float(np.abs(d[:, -1]).max()),
     }
+    warm = summary.get("warm_start") or {}
+    start = float(t[0])
+    row.update(warm_start_from=Path(warm["source"]).parent.name if warm else "rest",
+               simulated_s=round(row["simulated_to_s"] - start, 4))  # fmt: skip
     lco = summary.get("lco", {})
     if lco.get("reached"):
         row.update(frequency_hz=lco["frequency_hz"], tip_amplitude_m=lco["tip_amplitude_m"],
+                   voltage_peak_V=lco.get("voltage_peak_V"),
+                   periods_simulated=round(row["simulated_s"] * lco["frequency_hz"], 1),
                    lco_start_s=lco["start_s"], steady_periods=lco["steady_periods"])  # fmt: skip
     bench = cond_dir / "benchmarks/fsi.tsv"
     if bench.exists():
         with open(bench, newline="") as f:
-            row["job_wall_s"] = float(next(csv.DictReader(f, delimiter="\t"))["s"])
+            b = next(csv.DictReader(f, delimiter="\t"))
+        row.update(job_wall_s=float(b["s"]), job_cpu_s=float(b["cpu_time"]))
+    if mesh and (run / "fluid").is_dir():
+        from bench_mesh_motion import worst_mesh
+
+        row.update(worst_mesh(run / "fluid"))
     return row
 
 
@@ -81,9 +94,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study_dir", type=Path, help="results/<name>")
     ap.add_argument("--out", required=True, help="output path without extension")
+    ap.add_argument("--mesh", action="store_true",
+                    help="also checkMesh every written fluid time (worst quality per condition)")
     args = ap.parse_args(argv)
     rows = [r for c in sorted(args.study_dir.iterdir()) if c.is_dir()
-            for r in [condition_row(c)] if r is not None]  # fmt: skip
+            for r in [condition_row(c, args.mesh)] if r is not None]  # fmt: skip
     write_rows(args.out, rows)
     for r in rows:
         print(r)
