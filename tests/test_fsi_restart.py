@@ -143,3 +143,14 @@ def test_a_failed_step_stops_the_run_naming_step_cause_and_remedy(tmp_path, caps
     assert "outer_correctors (now 1)" in proc.stderr
     left = subprocess.run(["pgrep", "-f", str(tmp_path)], capture_output=True, text=True)
     assert left.stdout.strip() == ""
+
+
+def test_time_span_caps_a_run_from_where_it_starts(tmp_path):
+    """time.span ends a run that many seconds after its start, before time.end; a warm
+    start from it with the same span then runs that long again from its own start."""
+    data = {**SCENE, "time": {"end": 1.0, "span": 0.005, "rho_inf": 0.8}}
+    first = run_fsi(parse_scene(data), tmp_path / "a", progress=False)
+    assert first["end_time"] == pytest.approx(0.005)
+    warm = run_fsi(parse_scene(data), tmp_path / "b", progress=False, warm_start=tmp_path / "a")
+    assert warm["warm_start"]["time"] == pytest.approx(0.005)
+    assert warm["end_time"] == pytest.approx(0.010)
