@@ -154,3 +154,16 @@ def test_time_span_caps_a_run_from_where_it_starts(tmp_path):
     warm = run_fsi(parse_scene(data), tmp_path / "b", progress=False, warm_start=tmp_path / "a")
     assert warm["warm_start"]["time"] == pytest.approx(0.005)
     assert warm["end_time"] == pytest.approx(0.010)
+
+
+def test_a_warm_start_may_change_the_time_step_but_not_the_mesh(tmp_path):
+    data = {**SCENE, "time": {"end": 0.005, "rho_inf": 0.8}}
+    run_fsi(parse_scene(data), tmp_path / "a", progress=False)
+    finer = {**data, "fluid": {**data["fluid"], "dt": 5.0e-4}, "time": {"end": 0.0075}}
+    run_fsi(parse_scene(finer), tmp_path / "b", progress=False, warm_start=tmp_path / "a")
+    steps = read_step_records(tmp_path / "b" / "coupling.csv")
+    assert [round(r.dt, 9) for r in steps] == [5.0e-4] * 5
+    other_mesh = {**data, "fluid": {**data["fluid"], "cells_along_beam": 24}}
+    with pytest.raises(ValueError, match="differs from that of .* in fluid"):
+        run_fsi(parse_scene(other_mesh), tmp_path / "c", progress=False,
+                warm_start=tmp_path / "a")  # fmt: skip
