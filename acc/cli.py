@@ -291,7 +291,7 @@ def _options(parser: argparse.ArgumentParser, args) -> RankOptions:
     try:
         return RankOptions(**given)
     except ValidationError as exc:
-        parser.error("; ".join(option_errors(exc)))
+        parser.exit(2, f"python -m acc {args.command}: error: {'; '.join(option_errors(exc))}\n")
 
 
 def main(argv: list[str] | None = None) -> int:
