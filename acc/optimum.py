@@ -18,7 +18,13 @@ from .criterion import _offset_for_length
 from .params import CircuitConstants
 from .stations import rows_at
 from .steady import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
-from .voltage import DEFAULT_MAX_BYTES, check_circuit, one_way_voltage, response
+from .voltage import (
+    DEFAULT_MAX_BYTES,
+    check_circuit,
+    one_way_voltage,
+    response,
+    without_free_decay,
+)
 
 __all__ = ["ExactOptimum", "exact_optimum", "evaluate_pairs", "optimal_resistance"]
 
@@ -150,6 +156,7 @@ def evaluate_pairs(
         C_p = c * (x[jj] - x[ii])
         Rs = np.full(ii.size, R)
         phi = response(t, uniform, _pair_delta(Q, ii, jj), theta, C_p, Rs)
+        phi = without_free_decay(t, phi, Rs * C_p, period)
         sm = metrics_rows(t, phi, R, period, rtol, min_periods)
         peak[sl], power[sl], steady[sl] = sm.peak, sm.mean_power, sm.steady
     return peak, power, steady
@@ -309,7 +316,8 @@ def optimal_resistance(
     T = lco_period(t, Q) if period is None else as_positive(period, "period")
 
     def powers(Rs: np.ndarray) -> np.ndarray:
-        phi = one_way_voltage(t, np.broadcast_to(dpsi, (Rs.size, dpsi.size)), theta, C_p, Rs)
+        dpsis = np.broadcast_to(dpsi, (Rs.size, dpsi.size))
+        phi = one_way_voltage(t, dpsis, theta, C_p, Rs, period=T)
         return steady_metrics(t, phi, Rs, period=T, rtol=rtol, min_periods=min_periods).mean_power
 
     logs = np.linspace(math.log(lo), math.log(hi), int(grid))

@@ -337,7 +337,7 @@ def rank_study(
     cands.append(("exact optimum by power", "exact-power", float(ex.x1[kp]), float(ex.x2[kp])))
     ranges = np.array([[c_[2], c_[3]] for c_ in cands])
     alpha = averaged_curvatures(x, Q, ranges)
-    phi = voltages(t, x, Q, ranges, theta, c, R)
+    phi = voltages(t, x, Q, ranges, theta, c, R, period=T)
     sm = steady_metrics(t, phi, R, period=T, rtol=rtol, min_periods=min_periods)
     # A range whose voltage has not settled is kept in the table without a peak or a
     # power (ranked last) and named in the notes; only the criterion's own range must

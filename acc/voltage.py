@@ -32,7 +32,14 @@ from scipy.signal import lfilter
 from ._checks import as_field, as_range, as_ranges, as_rows, as_stations, as_times, is_uniform
 from .stations import delta_rows, row_chunks
 
-__all__ = ["one_way_voltage", "voltage", "voltages", "check_circuit", "response"]
+__all__ = [
+    "one_way_voltage",
+    "voltage",
+    "voltages",
+    "check_circuit",
+    "response",
+    "without_free_decay",
+]
 
 #: memory allowed for the temporary arrays of one block of rows, bytes
 DEFAULT_MAX_BYTES = 64 * 2**20
@@ -134,7 +141,9 @@ def response(
     return _scan_response(t, dpsi, theta, C_p, R)
 
 
-def one_way_voltage(t, delta_psi, theta, C_p, R, *, max_bytes: int = DEFAULT_MAX_BYTES):
+def one_way_voltage(
+    t, delta_psi, theta, C_p, R, *, period: float | None = None, max_bytes: int = DEFAULT_MAX_BYTES
+):
     """Exact one-way voltage for a given rotation difference (paper Eq. 6).
 
     Parameters
@@ -149,13 +158,16 @@ def one_way_voltage(t, delta_psi, theta, C_p, R, *, max_bytes: int = DEFAULT_MAX
         Electrode capacitance ``c (x2 - x1)``.
     R : float or (nr,) array, Ohm
         Load resistance; ``inf`` gives the open circuit.
+    period : float, s, optional
+        The limit cycle's period: the circuit's free decay is removed
+        (:func:`without_free_decay`), leaving the limit-cycle voltage.
     max_bytes : int
         Memory bound for the temporaries of one block of rows.
 
     Returns
     -------
     phi : array shaped like ``delta_psi``, V
-        With ``phi[..., 0] = 0``.
+        With ``phi[..., 0] = 0`` (without ``period``).
     """
     one = np.ndim(delta_psi) == 1
     t, d2 = as_rows(t, delta_psi, "delta_psi")
@@ -166,10 +178,14 @@ def one_way_voltage(t, delta_psi, theta, C_p, R, *, max_bytes: int = DEFAULT_MAX
     phi = np.empty_like(d2)
     for sl in row_chunks(d2.shape[0], row_bytes, max_bytes):
         phi[sl] = response(t, uniform, d2[sl], theta, C_p[sl], R[sl])
+    if period is not None:
+        phi = without_free_decay(t, phi, R * C_p, period)
     return phi[0] if one else phi
 
 
-def voltages(t, x, Q, ranges, theta, c, R, *, max_bytes: int = DEFAULT_MAX_BYTES) -> np.ndarray:
+def voltages(
+    t, x, Q, ranges, theta, c, R, *, period: float | None = None, max_bytes: int = DEFAULT_MAX_BYTES
+) -> np.ndarray:
     """One-way voltages of many electrode ranges at once.
 
     Parameters
@@ -185,6 +201,8 @@ def voltages(t, x, Q, ranges, theta, c, R, *, max_bytes: int = DEFAULT_MAX_BYTES
     c : float, F/m
         Capacitance per unit electrode length, ``C_p = c (x2 - x1)``.
     R : float or (nr,) array, Ohm
+    period : float, s, optional
+        The limit cycle's period: each voltage without its circuit's free decay.
 
     Returns
     -------
@@ -203,7 +221,7 @@ def voltages(t, x, Q, ranges, theta, c, R, *, max_bytes: int = DEFAULT_MAX_BYTES
     out = np.empty((r.shape[0], t.size))
     for sl in row_chunks(r.shape[0], t.size * 8 * 6, max_bytes):
         out[sl] = one_way_voltage(
-            t, delta_rows(x, Q, r[sl]), theta, C_p[sl], R[sl], max_bytes=max_bytes
+            t, delta_rows(x, Q, r[sl]), theta, C_p[sl], R[sl], period=period, max_bytes=max_bytes
         )
     return out
 
@@ -229,3 +247,48 @@ def voltage(t, x, Q, x1, x2, theta, c, R) -> np.ndarray:
     x = as_stations(x)
     x1, x2 = as_range(x, x1, x2, name="[x1, x2]")
     return voltages(t, x, Q, [[x1, x2]], theta, c, R)[0]
+
+
+#: the free decay is removed only where it lasts into the last period: more than this
+#: fraction of it left there. One that has died out is left alone: fitted on what remains,
+#: it would be extrapolated back by exp((t_w - t) / tau) onto the earlier periods.
+_LASTING_DECAY = 0.05
+
+
+def without_free_decay(t, phi, tau, period: float) -> np.ndarray:
+    """The limit-cycle part of one-way voltages that started at ``phi(t0) = 0``.
+
+    The circuit's response is its periodic part plus a free decay ``c exp(-(t - t0) /
+    tau)``, ``tau = R C_p``. On a limit cycle the drive ``-theta d(dpsi)/dt`` has zero mean
+    over a period, so the periodic part has zero mean too: ``c`` is what leaves the last
+    whole period with zero mean. A record that starts mid-cycle (a warm start) begins
+    with ``dpsi(t0) != 0``, and with ``tau`` of seconds against periods of tens of ms
+    its decay would stay in every steady period (a peak off by per cent, and a steady
+    test that fails). Rows whose decay has died out before the last period (less than 5 %
+    of it left) are returned as they are.
+
+    Parameters
+    ----------
+    t : (nt,) array, s
+    phi : (nr, nt) array, V
+    tau : float or (nr,) array, s (``inf``: open circuit)
+    period : s
+
+    Returns
+    -------
+    (nr, nt) array, V
+    """
+    t = np.asarray(t, dtype=float)
+    phi = np.asarray(phi, dtype=float)
+    tau = np.broadcast_to(np.asarray(tau, dtype=float), phi.shape[:1])
+    w = t >= t[-1] - period
+    lasting = np.exp(-(t[w][0] - t[0]) / tau) > _LASTING_DECAY
+    if not np.any(lasting):
+        return phi
+    span = t[w][-1] - t[w][0]
+    out = phi.copy()
+    decay = np.exp(-(t[None, :] - t[0]) / tau[lasting, None])
+    mean_phi = np.trapezoid(phi[lasting][:, w], t[w], axis=1) / span
+    mean_decay = np.trapezoid(decay[:, w], t[w], axis=1) / span
+    out[lasting] -= (mean_phi / mean_decay)[:, None] * decay
+    return out

@@ -179,3 +179,34 @@ def test_bad_arguments(kwargs, match):
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
         acc.one_way_voltage(**args)
+
+
+@pytest.mark.parametrize("length", [0.17, 0.58])  # the ACC range of the flag, full coverage
+def test_a_record_started_mid_cycle_gives_the_limit_cycle_voltage(length):
+    """A warm-started run's record begins on the limit cycle, with dpsi(t0) != 0. Started
+    at phi(t0) = 0 the circuit (tau = R C_p = 2.3 s and 7.7 s against a 41 ms period)
+    carries a free decay through every steady period; without it the peak is the
+    harmonic solution's theta R w A / sqrt(1 + (w R C_p)^2)."""
+    from acc.steady import steady_metrics
+
+    f, A, phase = 24.2, 0.3, 1.1  # Hz, rad, rad: dpsi(t0) = A sin(1.1), near its peak
+    w, C_p = 2 * np.pi * f, C * length
+    t = np.arange(0.0, 0.24, 4e-4)  # 5.8 periods, as the study's warm starts
+    dpsi = A * np.sin(w * t + phase)
+    T = 1.0 / f
+    exact = abs(THETA) * R * w * A / np.hypot(1.0, w * R * C_p)
+    started = acc.one_way_voltage(t, dpsi, THETA, C_p, R)
+    cycle = acc.one_way_voltage(t, dpsi, THETA, C_p, R, period=T)
+    m_started = steady_metrics(t, started, R, period=T, rtol=0.02, min_periods=3)
+    m_cycle = steady_metrics(t, cycle, R, period=T, rtol=0.02, min_periods=3)
+    assert m_cycle.steady[0]
+    assert m_cycle.peak[0] == pytest.approx(exact, rel=2e-3)
+    # what the free decay did: the study's failure (not steady to 2 %), or a peak off by
+    # several per cent
+    assert not m_started.steady[0] or abs(m_started.peak[0] / exact - 1.0) > 0.03
+    # and the harmonic solution itself, sample by sample, over the last period:
+    # phi = -theta A w R / sqrt(1 + (w R C_p)^2) sin(w t + phase + atan(1 / (w R C_p)))
+    k = t >= t[-1] - T
+    lead = np.arctan2(1.0, w * R * C_p)
+    harmonic = -THETA * R * w * A / np.hypot(1.0, w * R * C_p) * np.sin(w * t + phase + lead)
+    np.testing.assert_allclose(cycle[k], harmonic[k], atol=3e-3 * exact)

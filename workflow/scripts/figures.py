@@ -70,9 +70,10 @@ def voltage_figure(rec, summary, choices, path):
             r = ch[key]
             ranges.append((r["x1_m"], r["x2_m"]))
             labels.append(f"{study} {name} [{r['x1_m']:.3f}, {r['x2_m']:.3f}] m")
-    phi = voltages(t, rec["axial"], rec["psi"].T, np.array(ranges), float(rec["theta"]),
-                   float(rec["capacitance_per_length"]), float(rec["resistance"]))  # fmt: skip
     _, T = last_period(t, summary)
+    phi = voltages(t, rec["axial"], rec["psi"].T, np.array(ranges), float(rec["theta"]),
+                   float(rec["capacitance_per_length"]), float(rec["resistance"]),
+                   period=T)  # fmt: skip
     k = t >= t[-1] - 3 * T
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
     for y, label in zip(phi, labels, strict=True):

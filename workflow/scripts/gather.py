@@ -12,7 +12,7 @@ import numpy as np
 
 from acc import CircuitConstants, load_record
 from acc.optimum import optimal_resistance
-from acc.steady import NotLimitCycleError, steady_metrics
+from acc.steady import NotLimitCycleError, lco_period, steady_metrics
 from acc.voltage import voltages
 
 
@@ -90,9 +90,10 @@ def robust_design(conditions, study_dir, stations=30, loads=LOADS):
     R = np.tile(loads, nr)
     power = np.full((len(conditions), nr * nl), np.nan)
     for k, rec in enumerate(records.values()):
-        phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R)
         try:
-            m = steady_metrics(rec.t, phi, R)
+            T = lco_period(rec.t, rec.Q)
+            phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R, period=T)
+            m = steady_metrics(rec.t, phi, R, period=T)
             power[k] = np.where(m.steady, m.mean_power, np.nan)
         except NotLimitCycleError:
             continue
