@@ -144,8 +144,11 @@ def source_moment(source: Scene, state) -> np.ndarray | None:
 
 def warm_voltage(model: BeamModel, warm) -> float:
     """The voltage the new electrode would carry at the warm start: the one-way circuit
-    run over the source's recorded motion. Starting uncharged instead leaves an offset
-    that decays only with R C_p (seconds here, against periods of tens of ms)."""
+    run over the source's recorded motion, on its limit cycle (without the free decay
+    that starting the circuit anywhere leaves: the source's own record may begin
+    mid-cycle, a warm start itself). Starting uncharged instead leaves an offset that
+    decays only with R C_p (seconds here, against periods of tens of ms)."""
+    from acc.steady import lco_period
     from acc.voltage import one_way_voltage
 
     el = model.electrode
@@ -156,4 +159,9 @@ def warm_voltage(model: BeamModel, warm) -> float:
         t, d = np.append(t, warm.beam.t), np.vstack([d, warm.beam.d])
     if t.size < 2:
         return 0.0
-    return float(one_way_voltage(t, d @ el.b, el.theta, el.C_p, el.R)[-1])
+    dpsi = d @ el.b
+    try:
+        period = lco_period(t, dpsi)
+    except ValueError:  # not periodic (yet; NotLimitCycleError): the circuit from its start
+        period = None
+    return float(one_way_voltage(t, dpsi, el.theta, el.C_p, el.R, period=period)[-1])
