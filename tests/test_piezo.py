@@ -75,8 +75,15 @@ def _closed_form(run, freq, R):
     alpha = run.beam.damping.alpha
     s = model.section
     return erturk_inman_voltage(
-        2 * np.pi * freq, R, model.length, s.rhoA, s.EI, s.theta, model.electrode.C_p,
-        zeta=lambda w: alpha / (2 * w), n_modes=10,
+        2 * np.pi * freq,
+        R,
+        model.length,
+        s.rhoA,
+        s.EI,
+        s.theta,
+        model.electrode.C_p,
+        zeta=lambda w: alpha / (2 * w),
+        n_modes=10,
     )
 
 
@@ -140,3 +147,30 @@ def test_circuit_constants_are_those_of_paper_eq6(scene, width, electrode, theta
     d = np.zeros(model.n_dofs)
     d[2::3] = model.s_nodes
     assert el.b @ d == pytest.approx(electrode[1] - electrode[0], rel=1e-12)
+
+
+def test_a_warm_start_takes_the_limit_cycle_voltage_of_a_source_that_began_mid_cycle(scene):
+    """The new electrode's voltage at a warm start, from a source record that itself began
+    on the limit cycle (a chain of warm starts): the harmonic solution's value at the
+    record's end, not the one-way circuit's from phi = 0 at the record's start."""
+    from types import SimpleNamespace
+
+    from beam_solver.coupling.warm_start import warm_voltage
+
+    model = BeamModel(
+        scene(beam={"elements": 10}, circuit={"electrode": [0.53, 0.7], "resistance": 5e4})
+    )
+    el = model.electrode
+    f, A, phase = 24.2, 0.3, 1.1
+    w = 2 * np.pi * f
+    t = np.arange(0.42, 0.66, 4e-4)
+    dpsi = A * np.sin(w * t + phase)
+    d = np.outer(dpsi, el.b) / (el.b @ el.b)  # states whose rotation difference is dpsi
+    warm = SimpleNamespace(recorder={"t": t, "d": d}, beam=SimpleNamespace(t=t[-1], d=d[-1]))
+    y = w * el.R * el.C_p
+    harmonic = (
+        -el.theta * el.R * w * A / np.hypot(1.0, y) * np.sin(w * t[-1] + phase + np.arctan2(1.0, y))
+    )
+    assert warm_voltage(model, warm) == pytest.approx(
+        harmonic, rel=5e-3, abs=5e-3 * abs(harmonic) + 1e-9
+    )
