@@ -4,10 +4,9 @@
 # fixed-length study is a circuit solve on the full-coverage psi (no coupled run per
 # range); the ACC choice and the best range of the conditions under `confirm` are re-run
 # two-way, warm-started from the limit cycle. config/paper.yaml runs every range two-way.
-# Two chains of warm starts (warm_start_from), one per core: the two fastest conditions
-# start from rest (a 40 N pulse, about 7 mm at the tip), each of the others from the limit
-# cycle of its neighbour one step faster in its chain. time.span caps a run at 0.8 s from
-# where it starts (time.end is then no cap).
+# The two fastest conditions start from rest (a 40 N pulse, about 7 mm at the tip), the
+# next two from their limit cycles (warm_start_from), the rest from rest. time.span caps a
+# run at 0.8 s from where it starts (time.end is then no cap).
 results: results
 name: flag
 scene: config/scenes/paper_flag.yaml
@@ -36,18 +35,12 @@ conditions:
   v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
   v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
 warm_start_from:
-  # chain 1: v16p8 from rest
+  # a neighbour's limit cycle is a good start only for a close neighbour: 15.6 and 15.0 m/s
+  # from 16.8 and 16.3 settle in 6-7 periods, but 14.2 from 15.6 and 13.4 from 15.0 (a
+  # fifth less dynamic pressure) beat irregularly for 0.3 s; the conditions below 15 m/s
+  # start from rest
   v15p6_r21p5: v16p8_r17p8
-  v14p2_r18p0: v15p6_r21p5
-  v12p8_r17p2: v14p2_r18p0
-  v11p5_r18p3: v12p8_r17p2
-  v10p8_r21p2: v11p5_r18p3
-  # chain 2: v16p3 from rest
   v15p0_r20p0: v16p3_r19p0
-  v13p4_r20p6: v15p0_r20p0
-  v12p1_r18p7: v13p4_r20p6
-  v11p0_r19p5: v12p1_r18p7
-  v10p3_r17p5: v11p0_r19p5
 studies: [tip, length]
 confirm: [v15p0_r20p0]
 warm_periods: 12
