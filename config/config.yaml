@@ -6,7 +6,9 @@
 # two-way, warm-started from the limit cycle. config/paper.yaml runs every range two-way.
 # The two fastest conditions start from rest (a 40 N pulse, about 7 mm at the tip), the
 # next two from their limit cycles (warm_start_from), the rest from rest. time.span caps a
-# run at 0.8 s from where it starts (time.end is then no cap).
+# run at 0.8 s from where it starts (time.end is then no cap); 1.6 s below 15 m/s, where
+# the flag flutters on another branch (about 12.5 Hz instead of 22-24 Hz) that grows more
+# slowly and whose four steady periods take twice as long.
 results: results
 name: flag
 scene: config/scenes/paper_flag.yaml
@@ -22,15 +24,15 @@ accuracy_levels:
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
-  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5}
-  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3}
-  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7}
+  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6}
+  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6}
+  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
   v15p0_r20p0: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
-  v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2}
-  v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5}
-  v12p8_r17p2: {fluid.inlet_velocity: 12.8, fluid.density: 17.2}
-  v13p4_r20p6: {fluid.inlet_velocity: 13.4, fluid.density: 20.6}
-  v14p2_r18p0: {fluid.inlet_velocity: 14.2, fluid.density: 18.0}
+  v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2, time.span: 1.6}
+  v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5, time.span: 1.6}
+  v12p8_r17p2: {fluid.inlet_velocity: 12.8, fluid.density: 17.2, time.span: 1.6}
+  v13p4_r20p6: {fluid.inlet_velocity: 13.4, fluid.density: 20.6, time.span: 1.6}
+  v14p2_r18p0: {fluid.inlet_velocity: 14.2, fluid.density: 18.0, time.span: 1.6}
   v15p6_r21p5: {fluid.inlet_velocity: 15.6, fluid.density: 21.5}
   v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
   v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
