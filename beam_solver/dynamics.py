@@ -132,23 +132,7 @@ class DynamicBeam:
             gained = np.zeros_like(d0)
         change = gained - (0.0 if released is None else np.asarray(released, dtype=float))
         if np.any(change[3:]):
-            # Newton on f(d) = f(d0) + change: a linear step leaves the axial strain of the
-            # bending it adds (EA w'^2 / 2, hundreds of newtons here)
-            f_start, k = m.internal(d0)
-            target = f_start + change
-            ref = max(_norm(change[3:]), _norm(target[3:]), 1e-30)
-            res = np.inf
-            for _ in range(self.max_iterations):
-                d0[3:] += solve_banded(k[:, 3:], (target - f_start)[3:])
-                f_start, k = m.internal(d0)
-                res, last = _norm((target - f_start)[3:]), res
-                if res <= self.tolerance * ref or res > 0.5 * last:  # done, or round-off
-                    break
-            if res > 1e-6 * ref:
-                raise NewtonError(
-                    f"start: the static balance of the electrode moment failed "
-                    f"(residual {res:.2e} N)"
-                )
+            d0 = self._balance(d0, change)
         f0, _ = m.internal(d0, with_tangent=False)
         rhs = g0 - f0 - m.C @ v0 + gained
         dphi0 = 0.0
@@ -162,6 +146,38 @@ class DynamicBeam:
             t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, float(phi0), dphi0, 0
         )
         return self.state
+
+    def _balance(self, d0: np.ndarray, change: np.ndarray) -> np.ndarray:
+        """``d`` with ``f(d) = f(d0) + change``, by Newton (a linear step leaves the axial
+        strain of the bending it adds: EA w'^2 / 2, hundreds of newtons here). A change
+        too large for Newton from ``d0`` (a moment of 0.5 N m on a flag at 0.8 rad) is
+        applied in 4, then 16 equal parts, each solved from the last."""
+        m = self.model
+        f_start, _ = m.internal(d0, with_tangent=False)
+        ref = max(_norm(change[3:]), _norm((f_start + change)[3:]), 1e-30)
+        res = np.inf
+        for parts in (1, 4, 16):
+            d = d0.copy()
+            for j in range(1, parts + 1):
+                target = f_start + change * (j / parts)
+                f, k = m.internal(d)
+                res = _norm((target - f)[3:])
+                for _ in range(self.max_iterations):
+                    if res <= self.tolerance * ref:
+                        break
+                    d[3:] += solve_banded(k[:, 3:], (target - f)[3:])
+                    f, k = m.internal(d)
+                    res, last = _norm((target - f)[3:]), res
+                    if res > 0.5 * last and res <= 1e-6 * ref:  # round-off, near enough
+                        break
+                if not np.isfinite(res) or res > 1e-6 * ref:
+                    break  # this split failed; try finer parts
+            else:
+                return d
+        raise NewtonError(
+            f"start: the static balance of the electrode moment failed in 16 parts "
+            f"(residual {res:.2e} N of {ref:.2e} N)"
+        )
 
     def checkpoint(self) -> BeamState:
         return self._require_state()

@@ -113,3 +113,35 @@ def test_time_step_convergence_is_second_order(scene, rho_inf):
         errors.append(np.linalg.norm(dyn.state.d - exact) / np.linalg.norm(d0))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all((orders > 1.8) & (orders < 2.2)), (errors, orders)
+
+
+def test_a_large_electrode_moment_is_balanced_on_a_limit_cycle_state():
+    """The study's two-way confirmation of 15 m/s: the ACC range [0.53, 0.7] m switched on
+    at 63.9 V on the condition's limit-cycle state (tip rotation 0.8 rad, saved from the
+    run at t = 0.7 s). Newton from that state in one go stalled (residual 1.04 N); the
+    moment is balanced, and the state it gives holds f(d) = f(d0) + theta phi0 b."""
+    from pathlib import Path
+
+    import yaml
+
+    from beam_solver.dynamics import DynamicBeam
+    from beam_solver.model import BeamModel
+    from peh_scene import parse_scene
+
+    root = Path(__file__).resolve().parents[1]
+    data = yaml.safe_load((root / "config/scenes/paper_flag.yaml").read_text())
+    data.pop("fluid"), data.pop("coupling")
+    data["loads"], data["time"] = {}, {"end": 0.1, "dt": 4e-4}
+    data["circuit"].update(electrode=[0.53, 0.7], coupling="two_way")
+    model = BeamModel(parse_scene(data))
+    s = np.load(Path(__file__).parent / "data/flag_v15p0_lco_state.npz")
+    beam = DynamicBeam(model, 0.8, 1e-8, 25)
+    phi0 = 63.86
+    st = beam.start(float(s["t"]), s["d"], s["v"], s["g"], phi0)
+    el = model.electrode
+    gained = el.theta * phi0 * el.b
+    f0, _ = model.internal(s["d"], with_tangent=False)
+    f1, _ = model.internal(st.d, with_tangent=False)
+    err = np.linalg.norm((f1 - f0 - gained)[3:]) / np.linalg.norm(gained[3:])
+    assert err < 1e-6
+    assert np.abs(st.d[5::3] - s["d"][5::3]).max() > 0.01  # the moment bent the flag
