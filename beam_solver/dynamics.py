@@ -159,17 +159,7 @@ class DynamicBeam:
         for parts in (1, 4, 16):
             d = d0.copy()
             for j in range(1, parts + 1):
-                target = f_start + change * (j / parts)
-                f, k = m.internal(d)
-                res = _norm((target - f)[3:])
-                for _ in range(self.max_iterations):
-                    if res <= self.tolerance * ref:
-                        break
-                    d[3:] += solve_banded(k[:, 3:], (target - f)[3:])
-                    f, k = m.internal(d)
-                    res, last = _norm((target - f)[3:]), res
-                    if res > 0.5 * last and res <= 1e-6 * ref:  # round-off, near enough
-                        break
+                res = self._newton_static(d, f_start + change * (j / parts), ref)
                 if not np.isfinite(res) or res > 1e-6 * ref:
                     break  # this split failed; try finer parts
             else:
@@ -178,6 +168,21 @@ class DynamicBeam:
             f"start: the static balance of the electrode moment failed in 16 parts "
             f"(residual {res:.2e} N of {ref:.2e} N)"
         )
+
+    def _newton_static(self, d: np.ndarray, target: np.ndarray, ref: float) -> float:
+        """Newton on ``f(d) = target`` from ``d`` (updated in place); the residual left."""
+        m = self.model
+        f, k = m.internal(d)
+        res = _norm((target - f)[3:])
+        for _ in range(self.max_iterations):
+            if res <= self.tolerance * ref:
+                break
+            d[3:] += solve_banded(k[:, 3:], (target - f)[3:])
+            f, k = m.internal(d)
+            res, last = _norm((target - f)[3:]), res
+            if res > 0.5 * last and res <= 1e-6 * ref:  # round-off, near enough
+                break
+        return res
 
     def checkpoint(self) -> BeamState:
         return self._require_state()

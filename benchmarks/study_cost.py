@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from beam_solver.coupling.restart import checkpoint_files
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from rows import write_rows  # noqa: E402
 
@@ -27,13 +29,8 @@ PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerat
 
 
 def _latest_checkpoint(run: Path) -> Path | None:
-    found = []
-    for p in (run / "checkpoints").glob("*.npz"):
-        try:
-            found.append((float(p.stem), p))
-        except ValueError:
-            continue
-    return max(found)[1] if found else None
+    found = checkpoint_files(run)
+    return found[-1][1] if found else None
 
 
 def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:

@@ -31,6 +31,8 @@ __all__ = [
     "CheckpointWriter",
     "latest_restart",
     "last_checkpoint",
+    "checkpoint_files",
+    "latest_checkpoint_time",
     "prune_checkpoints",
     "is_write_time",
 ]
@@ -103,7 +105,7 @@ def _restart_points(run_dir: Path, dt: float):
     """(common time or None, beam checkpoints by time, fluid time directories by time)."""
     run_dir = Path(run_dir)
     case = run_dir / "fluid"
-    checkpoints = dict(_checkpoint_files(run_dir))
+    checkpoints = dict(checkpoint_files(run_dir))
     fluid = _fluid_times(case) if case.is_dir() else {}
     tol = 1e-2 * dt
     common = [t for t in checkpoints if any(abs(t - tf) <= tol for tf in fluid)]
@@ -121,7 +123,7 @@ def last_checkpoint(run_dir: Path, dt: float) -> tuple[Checkpoint, Path] | None:
     return _read(checkpoints[chosen]), time_dir
 
 
-def _checkpoint_files(run_dir: Path) -> list[tuple[float, Path]]:
+def checkpoint_files(run_dir: Path) -> list[tuple[float, Path]]:
     """(time, path) of the beam checkpoints of a run, earliest first."""
     found = []
     for p in (Path(run_dir) / CHECKPOINTS).glob("*.npz"):
@@ -133,14 +135,14 @@ def _checkpoint_files(run_dir: Path) -> list[tuple[float, Path]]:
 
 
 def latest_checkpoint_time(run_dir: Path) -> float | None:
-    found = _checkpoint_files(run_dir)
+    found = checkpoint_files(run_dir)
     return found[-1][0] if found else None
 
 
 def prune_checkpoints(run_dir: Path, keep: int) -> None:
     """Remove all but the latest ``keep`` beam checkpoints (each holds the whole recorded
     history, so a long run would otherwise keep hundreds of megabytes)."""
-    for _, p in _checkpoint_files(run_dir)[:-keep]:
+    for _, p in checkpoint_files(run_dir)[:-keep]:
         p.unlink(missing_ok=True)
 
 

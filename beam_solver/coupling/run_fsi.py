@@ -68,7 +68,7 @@ def _without_end(dump: dict) -> dict:
 
 
 def _holds_this_run(out_dir: Path, scene: Scene) -> bool:
-    """``out_dir`` holds a run of ``scene`` (time.end and time.settle aside)."""
+    """``out_dir`` holds a run of ``scene`` (time.end, span and settle aside)."""
     before = stored_scene(out_dir / "scene.json")
     now = _without_end(scene.model_dump(mode="json"))
     return before is not None and _without_end(before.model_dump(mode="json")) == now
