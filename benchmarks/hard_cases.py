@@ -5,7 +5,8 @@
 Writes <out>.csv and <out>.json: case, outcome, steps, unconverged steps, mean coupling
 iterations, and for the long run the drift of amplitude and energy per period. The
 OpenFOAM cases of the same table (range ends, 20 m/s) are coupled runs; their rows come
-from their run summaries (--runs DIR...: worst mesh quality is not in a summary yet).
+from their run folders (--runs DIR...), their worst mesh from checkMesh of every written
+time.
 """
 
 from __future__ import annotations
@@ -17,10 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+# tests/ first: its hard_cases module (the stand-in runs) shares this script's name
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from hard_cases import run  # noqa: E402
 from rows import write_rows  # noqa: E402
+from study_cost import run_row  # noqa: E402
 
 
 def _row(case, out, seconds, **extra):
@@ -78,12 +81,34 @@ def long_run_row(periods=200):
                 amplitude_m=float(amp[tail].mean()))  # fmt: skip
 
 
+def coupled_row(run_dir: Path) -> dict:
+    """A coupled OpenFOAM run of the table (a range end, 20 m/s): its outcome, steps,
+    unconverged steps, worst mesh over its written times, largest short-wave rotation."""
+    r = run_row(run_dir, mesh=True)
+    if r is None:
+        return {"case": run_dir.name, "outcome": "no checkpoint yet"}
+    keep = ("steps", "unconverged_steps", "iterations_per_step", "correctors_per_step",
+            "tip_rotation_max_rad", "short_wave_rotation_max_rad", "max_non_orthogonality",
+            "wrongly_oriented_faces", "mesh_valid", "frequency_hz", "tip_amplitude_m")  # fmt: skip
+    row = {"case": run_dir.name, "outcome": r["state"], "seconds": r["wall_of_steps_s"],
+           "simulated_to_s": r["simulated_to_s"]}  # fmt: skip
+    row.update({k: r[k] for k in keep if k in r})
+    return row
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True, help="output path without extension")
     ap.add_argument("--periods", type=int, default=200, help="periods of the long run")
+    ap.add_argument("--runs", type=Path, nargs="*", default=[],
+                    help="coupled run folders (python -m beam_solver fsi ... --out DIR) to "
+                    "add as rows, their written times checked with checkMesh")  # fmt: skip
+    ap.add_argument("--runs-only", action="store_true",
+                    help="only the --runs rows (the stand-in cases take about 5 minutes)")
     args = ap.parse_args(argv)
-    rows = added_mass_rows() + circuit_rows() + [long_run_row(args.periods)]
+    rows = [] if args.runs_only else (
+        added_mass_rows() + circuit_rows() + [long_run_row(args.periods)])
+    rows += [coupled_row(d) for d in args.runs]
     write_rows(args.out, rows)
     for r in rows:
         print(r)

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from beam_solver.coupling.restart import checkpoint_files
+from beam_solver.coupling.run_fsi import STOPPED
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from rows import write_rows  # noqa: E402
@@ -34,7 +35,22 @@ def _latest_checkpoint(run: Path) -> Path | None:
 
 
 def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
-    run = cond_dir / "fsi"
+    """One condition of a study (its run in ``fsi/``, the job's time in ``benchmarks/``)."""
+    row = run_row(cond_dir / "fsi", mesh)
+    if row is None:
+        return None
+    row["condition"] = cond_dir.name
+    bench = cond_dir / "benchmarks/fsi.tsv"
+    if bench.exists():
+        with open(bench, newline="") as f:
+            b = next(csv.DictReader(f, delimiter="\t"))
+        row.update(job_wall_s=float(b["s"]), job_cpu_s=float(b["cpu_time"]))
+    return row
+
+
+def run_row(run: Path, mesh: bool = False) -> dict | None:
+    """One coupled run's folder, finished, stopped or interrupted (None before its first
+    checkpoint)."""
     ck = _latest_checkpoint(run)
     if ck is None:
         return None
@@ -50,9 +66,13 @@ def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
     wall = {k: float(sum(r[k] for r in records)) for k in PARTS}
     total = sum(wall.values()) or 1.0
     late = t >= t[-1] - 0.05
+    stopped = run / STOPPED
+    state = summary.get("stopped", "running or interrupted")
+    if not done and stopped.exists():
+        state = "stopped: " + json.loads(stopped.read_text())["cause"]
     row = {
-        "condition": cond_dir.name,
-        "state": summary.get("stopped", "running or interrupted"),
+        "condition": run.name,
+        "state": state,
         "simulated_to_s": float(summary.get("end_time", t[-1])),
         "steps": len(records),
         "wall_of_steps_s": round(total, 1),
@@ -75,11 +95,8 @@ def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
                    voltage_peak_V=lco.get("voltage_peak_V"),
                    periods_simulated=round(row["simulated_s"] * lco["frequency_hz"], 1),
                    lco_start_s=lco["start_s"], steady_periods=lco["steady_periods"])  # fmt: skip
-    bench = cond_dir / "benchmarks/fsi.tsv"
-    if bench.exists():
-        with open(bench, newline="") as f:
-            b = next(csv.DictReader(f, delimiter="\t"))
-        row.update(job_wall_s=float(b["s"]), job_cpu_s=float(b["cpu_time"]))
+    if "short_wave_rotation" in summary:
+        row["short_wave_rotation_max_rad"] = summary["short_wave_rotation"]["max_rad"]
     if mesh and (run / "fluid").is_dir():
         from bench_mesh_motion import worst_mesh
 

@@ -143,6 +143,13 @@ def test_a_failed_step_stops_the_run_naming_step_cause_and_remedy(tmp_path, caps
     assert "outer_correctors (now 1)" in proc.stderr
     left = subprocess.run(["pgrep", "-f", str(tmp_path)], capture_output=True, text=True)
     assert left.stdout.strip() == ""
+    # the same, for tables and reports, beside the checkpoints
+    import json
+
+    stopped = json.loads((tmp_path / "r" / "stopped.json").read_text())
+    assert f"stopped in step {stopped['step']} " in proc.stderr
+    assert stopped["kind"] == "CouplingError"
+    assert stopped["remedy"].startswith("the coupling did not converge")
 
 
 def test_time_span_caps_a_run_from_where_it_starts(tmp_path):

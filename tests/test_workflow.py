@@ -158,6 +158,12 @@ def test_smoke_study_runs_end_to_end_with_a_coupled_fluid_job(tmp_path):
     for name in ("acc", "best"):
         run = json.loads((cond / f"ranges/tip/{name}/summary.json").read_text())
         assert run["warm_start"]["time"] == pytest.approx(fsi["end_time"])
+    # one coupled run when the ACC choice is the best one-way range, two otherwise
+    acc, best = choice["chosen"], choice["best_by_voltage"]
+    same = (acc["x1_m"], acc["x2_m"]) == (best["x1_m"], best["x2_m"])
+    best_run = json.loads((cond / "ranges/tip/best/summary.json").read_text())
+    assert (best_run["range"].get("same_run_as") == "acc") == same
+    assert (cond / "ranges/tip/best/fluid").exists() != same
     report = (tmp_path / "results/report.md").read_text()
     assert "| slow |" in report and "```json" not in report
     for png in re.findall(r"!\[[^]]*\]\(([^)]+)\)", report):

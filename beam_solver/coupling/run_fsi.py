@@ -126,6 +126,10 @@ def _write_table(path: Path, table: list[dict]) -> None:
     write_text(path, buf.getvalue())
 
 
+#: why and where the last attempt stopped on a failure (absent after a run that ends well)
+STOPPED = "stopped.json"
+
+
 class RunStopped(RuntimeError):
     """A coupled run stopped on a failure: which step, the cause and what to change. Its
     checkpoints stay (the last one is named); a run of the same scene resumes from it."""
@@ -278,6 +282,7 @@ def run_fsi(
     if warm is not None:  # the starting point is this run's first restart point
         writer.write(beam.checkpoint(), accelerator, recorder, driver)
     settled = False
+    (out_dir / STOPPED).unlink(missing_ok=True)  # an earlier attempt's failure
     try:
         fluid.start()
         driver.run()
@@ -299,6 +304,20 @@ def run_fsi(
             lines.append(f"checkpoint kept: t = {kept:g} s in {out_dir}")
         if getattr(exc, "tail", ""):
             lines.append(exc.tail)
+        # kept beside the checkpoints (a failed job's outputs are deleted, this is not):
+        # tables and reports read why and where a run stopped from here
+        write_json(
+            out_dir / STOPPED,
+            {
+                "step": last.step + 1,
+                "after_t_s": float(last.t),
+                "tip_rotation_max_rad": tip_rotation,
+                "cause": cause,
+                "kind": type(exc).__name__,
+                "remedy": _remedy(exc, scene),
+                "checkpoint_t_s": kept,
+            },
+        )
         raise RunStopped("\n".join(lines)) from exc
     finally:
         fluid.finish()

@@ -3,7 +3,9 @@
 # then, where ranges were run two-way, their true voltages beside the one-way ones.
 
 
-rule acc_rank:
+# a checkpoint: whether the best range is the ACC range (one run for both) is known
+# only once the ranking exists
+checkpoint acc_rank:
     input:
         record,
     output:

@@ -91,6 +91,19 @@ def range_names(condition, study):
     return []
 
 
+def acc_twin(wildcards):
+    """For the best range, the ACC range's run when the ranking picked the same range for
+    both (that one run confirms both); nothing otherwise, and for every other range."""
+    if wildcards.range != "best":
+        return []
+    ranked = checkpoints.acc_rank.get(condition=wildcards.condition, study=wildcards.study)
+    choice = json.loads(Path(ranked.output.choice).read_text())
+    acc, best = choice["chosen"], choice["best_by_voltage"]
+    if abs(acc["x1_m"] - best["x1_m"]) > 1e-9 or abs(acc["x2_m"] - best["x2_m"]) > 1e-9:
+        return []
+    return [f"{STUDY_DIR}/{wildcards.condition}/ranges/{wildcards.study}/acc/summary.json"]
+
+
 def warm_source(wildcards):
     """The full-coverage summary of the condition this one starts from ([] for none)."""
     src = config.get("warm_start_from", {}).get(wildcards.condition)

@@ -2,7 +2,8 @@
 # condition's limit cycle with the new electrode, until its voltage settles again.
 # Which ranges (every range of a two-way scene, or the ACC and best one-way ranges of a
 # confirmed one-way scene) is range_names(); one-way ranges need no run at all: they are
-# circuit solves on the recorded psi, all of a study in the acc_rank job.
+# circuit solves on the recorded psi, all of a study in the acc_rank job. When the ACC
+# choice is the best one-way range, the best range's job takes the ACC range's run.
 
 
 rule warm_range:
@@ -10,6 +11,7 @@ rule warm_range:
         scene=f"{COND_DIR}/scene.json",
         source=f"{COND_DIR}/fsi/summary.json",
         choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
+        twin=acc_twin,
     output:
         summary=f"{COND_DIR}/ranges/{{study}}/{{range}}/summary.json",
     params:

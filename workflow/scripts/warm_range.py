@@ -2,7 +2,8 @@
 
 Glue only: the range's ends come from its name (c050: 50 % coverage from the tip;
 m250: centred at 0.250 m; acc / best: the ACC choice and the best one-way range of the
-study), the cap on its length from the source run's period; the physics is
+study; the best range takes the ACC range's run when the two are one), the cap on its
+length from the source run's period; the physics is
 ``python -m beam_solver fsi --warm-start``.
 """
 
@@ -31,11 +32,19 @@ elif name.startswith("m"):
     x1, x2 = max(x0, mid - half), min(tip, mid + half)
 else:
     sys.exit(f"range '{name}': expected acc, best, cNNN (coverage %) or mNNN (centre, mm)")
+run_dir = Path(sm.output.summary).parent
+if sm.input.twin:  # the ACC choice is this range too: its run confirms both
+    summary = json.loads(Path(sm.input.twin[0]).read_text())
+    summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2, "same_run_as": "acc"}
+    Path(sm.log[0]).write_text(f"range {name} [{x1:.4g}, {x2:.4g}] m is the ACC range: "
+                               f"its run {sm.input.twin[0]}\n")  # fmt: skip
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    sys.exit(0)
 lco = source["lco"]
 if not lco.get("reached"):
     sys.exit(f"{sm.input.source}: the full-coverage run has no limit cycle to start from")
 end = source["end_time"] + float(sm.params.warm_periods) / lco["frequency_hz"]
-run_dir = Path(sm.output.summary).parent
 cmd = [
     sys.executable, "-m", "beam_solver", "fsi", sm.input.scene,
     "--set", f"circuit.electrode=[{x1!r}, {x2!r}]",
