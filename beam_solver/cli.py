@@ -56,6 +56,14 @@ def _parser() -> argparse.ArgumentParser:
         "the same scene resumes from its last checkpoint either way",
     )
     fsi.add_argument(
+        "--processes",
+        type=int,
+        default=1,
+        metavar="N",
+        help="run pimpleFoam on N MPI ranks (decomposePar along the channel; default 1). "
+        "Not part of the scene: a run resumes on any N",
+    )
+    fsi.add_argument(
         "--warm-start",
         metavar="RUN_DIR",
         default=None,
@@ -104,6 +112,7 @@ def main(argv: list[str] | None = None) -> int:
                     overwrite=args.overwrite,
                     warm_start=args.warm_start,
                     restart_changed=args.restart_changed,
+                    processes=args.processes,
                 )
             except RunStopped as exc:  # which step, the cause, the remedy
                 print(f"{args.scene}: {exc}", file=sys.stderr)

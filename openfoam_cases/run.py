@@ -38,6 +38,7 @@ from .exchange import ExchangeTimeout, FileExchange
 from .foam import FoamError, foam_env, log_tail
 from .log_health import LogHealth, fatal_message
 from .lumped_point import format_positions
+from .parallel import decompose, decomposed_parts, gather_times, mpi_command
 from .shim import find_shim, warn_no_shim
 from .traction import TractionSampler
 
@@ -156,6 +157,8 @@ class FluidRun:
     use_shim : preload the poll shim (``None``: when it is built; warns once if not)
     log : pimpleFoam's log (default: ``<case>/log.pimpleFoam``)
     wrapper : command prepended to pimpleFoam's (e.g. ``["strace", ...]`` to trace it)
+    processes : pimpleFoam's MPI ranks (1: serial); the case is decomposed along the channel
+        and its times reconstructed at the end (see :mod:`openfoam_cases.parallel`)
     comms : exchange directory: "case" (``<case>/comms``), "memory" (a fresh directory in
         /dev/shm, removed at the end; a rename on ext4 costs about a millisecond, on tmpfs
         a tenth of that), or "auto" (memory when /dev/shm is writable)
@@ -175,7 +178,11 @@ class FluidRun:
         log: str | Path | None = None,
         comms: str = "auto",
         wrapper: list[str] | None = None,
+        processes: int = 1,
     ):
+        if processes < 1:
+            raise ValueError(f"processes: {processes}: at least 1")
+        self.processes = int(processes)
         self.case = case if isinstance(case, FluidCase) else FluidCase(case)
         m = self.case.manifest
         self.n_points = self.case.n_points
@@ -243,6 +250,15 @@ class FluidRun:
                 if d.time > 0:
                     shutil.rmtree(d.path)
             shutil.rmtree(path / "postProcessing", ignore_errors=True)
+            for proc in path.glob("processor[0-9]*"):
+                shutil.rmtree(proc)
+        parts = decomposed_parts(path)
+        if self.processes > 1 and parts != self.processes:
+            decompose(path, self.processes)
+        elif self.processes == 1 and parts:  # a parallel run resumed serially
+            gather_times(path)
+            for proc in path.glob("processor[0-9]*"):
+                shutil.rmtree(proc)
         if self.end_time is not None:
             with FoamFile(path / "system/controlDict") as f:
                 f["endTime"] = float(self.end_time)
@@ -254,20 +270,29 @@ class FluidRun:
         self.exchange.reset()
 
     def start(self) -> None:
-        """Start pimpleFoam (serially) on the case, its output going to the log."""
+        """Start pimpleFoam on the case (under mpirun with ``processes`` > 1), its output
+        going to the log."""
         if self.proc is not None:
             raise RuntimeError("this FluidRun was already started")
         self._prepare()
         extra = {"PWD": str(self.case.path)}
-        if self.shim:
-            extra["LD_PRELOAD"] = str(self.shim)
         exe = shutil.which("pimpleFoam")
         if exe is None:
             raise FluidFailed("pimpleFoam: not found on PATH")
+        command = [exe, "-case", str(self.case.path)]
+        if self.processes > 1:
+            if shutil.which("mpirun") is None:
+                raise FluidFailed("mpirun: not found on PATH (Debian's openmpi-bin)")
+            # the shim goes to the ranks only (mpirun's own sleeps stay seconds)
+            command = mpi_command(self.processes, command, str(self.shim) if self.shim else None)
+            if os.geteuid() == 0:
+                extra.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+        elif self.shim:
+            extra["LD_PRELOAD"] = str(self.shim)
         self._log_fh = open(self.log_path, "wb")
         self._t_start = time.perf_counter()
         self.proc = subprocess.Popen(
-            [*self.wrapper, exe, "-case", str(self.case.path)],
+            [*self.wrapper, *command],
             cwd=self.case.path,
             stdout=self._log_fh,
             stderr=subprocess.STDOUT,
@@ -298,6 +323,8 @@ class FluidRun:
             self._log_fh.close()
             self._log_fh = None
         release_comms(self.case.path, self.exchange.comms, self.comms_mode)
+        if self.processes > 1:
+            gather_times(self.case.path)  # the case folder holds every written time
         return self.proc.returncode
 
     # -- health -----------------------------------------------------------------------

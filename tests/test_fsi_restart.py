@@ -56,6 +56,26 @@ def test_resumed_run_matches_the_uninterrupted_one(tmp_path):
     assert len(rows) == 1 + 20  # header and one row per step, none twice
 
 
+def test_a_parallel_run_matches_the_serial_one_and_resumes(tmp_path):
+    """pimpleFoam on 2 MPI ranks, interrupted and resumed on 2: the same beam motion as
+    the serial run (to the linear solvers' tolerance), every written time back in the
+    case folder."""
+    scene = parse_scene(SCENE)
+    run_fsi(scene, tmp_path / "serial", progress=False)
+    parts = tmp_path / "parallel"
+    with pytest.raises(KeyboardInterrupt):
+        run_fsi(scene, parts, progress=False, stop_after=12, processes=2)
+    summary = run_fsi(scene, parts, progress=False, processes=2)
+    assert summary["resumed_from"] == pytest.approx(0.01)
+    assert (parts / "fluid/processor1").is_dir()
+    times = sorted(float(d.name) for d in (parts / "fluid").iterdir() if d.name[0].isdigit())
+    np.testing.assert_allclose(times, [0.0, 0.005, 0.01, 0.015, 0.02])
+    a, b = np.load(tmp_path / "serial/beam.npz"), np.load(parts / "beam.npz")
+    scale = np.abs(a["psi"]).max()
+    # measured 3e-5 of the scale (uninterrupted, 2 ranks against 1)
+    np.testing.assert_allclose(b["psi"], a["psi"], atol=1e-3 * scale)
+
+
 def test_a_run_of_another_scene_is_not_resumed(tmp_path):
     scene = parse_scene({**SCENE, "time": {"end": 0.002, "rho_inf": 0.8}})
     run_fsi(scene, tmp_path / "run", progress=False)

@@ -106,6 +106,10 @@ def _restart_points(run_dir: Path, dt: float):
     run_dir = Path(run_dir)
     case = run_dir / "fluid"
     checkpoints = dict(checkpoint_files(run_dir))
+    if case.is_dir():
+        from openfoam_cases.parallel import gather_times
+
+        gather_times(case)  # a parallel run killed before it could bring its times back
     fluid = _fluid_times(case) if case.is_dir() else {}
     tol = 1e-2 * dt
     common = [t for t in checkpoints if any(abs(t - tf) <= tol for tf in fluid)]
@@ -160,8 +164,10 @@ def latest_restart(run_dir: Path, dt: float) -> Checkpoint | None:
     for t, d in fluid.items():
         if chosen is None or t > chosen + tol:
             shutil.rmtree(d)
+    from openfoam_cases.parallel import remove_times_after
     from openfoam_cases.traction import discard_samples_after
 
+    remove_times_after(Path(run_dir) / "fluid", -1.0 if chosen is None else chosen, tol)
     discard_samples_after(Path(run_dir) / "fluid", -1.0 if chosen is None else chosen, tol)
     if chosen is None:
         return None

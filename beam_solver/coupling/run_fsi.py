@@ -172,6 +172,7 @@ def run_fsi(
     stop_after: int | None = None,
     warm_start: str | Path | None = None,
     restart_changed: bool = False,
+    processes: int = 1,
 ) -> dict:
     """Run the coupled scene into ``out_dir``; returns the summary.
 
@@ -182,7 +183,8 @@ def run_fsi(
     (fluid and beam state; the voltage where the one-way circuit over the source's motion
     has it): another electrode, load or neighbouring flow condition on an established
     limit cycle. With ``time.settle`` the run ends once on its limit
-    cycle (counted from the start or the warm start). ``restart_changed`` starts again
+    cycle (counted from the start or the warm start). ``processes`` > 1 runs pimpleFoam
+    under mpirun on that many ranks. ``restart_changed`` starts again
     when ``out_dir`` holds a run of another scene (by default that is an error).
     """
     from openfoam_cases import FluidFailed, FluidRun
@@ -266,6 +268,7 @@ def run_fsi(
         end_time=end_time,
         n_outer=scene.fluid.outer_correctors,
         clean=checkpoint is None and warm is None,
+        processes=processes,
     )
     driver = CouplingDriver(
         beam,

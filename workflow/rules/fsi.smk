@@ -23,7 +23,7 @@ rule fsi:
         "../envs/peh-acc.yaml"
     shell:
         "python -m beam_solver fsi {input.scene} --out {params.run_dir} --restart-changed "
-        "{params.warm} --quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
+        "--processes {threads} {params.warm} --quiet > {log} 2>&1 || {{ echo 'fsi {wildcards.condition} failed; end of {log}:' >&2; "
         "tail -n 25 {log} >&2; exit 1; }}"
 
 

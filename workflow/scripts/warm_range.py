@@ -52,6 +52,7 @@ cmd = [
     "--set", f"time.end={end!r}",
     "--warm-start", sm.params.source_dir,
     "--out", str(run_dir), "--restart-changed", "--allow-unsettled", "--quiet",
+    "--processes", str(sm.threads),
 ]  # fmt: skip
 with open(sm.log[0], "w") as log:
     log.write(" ".join(cmd) + "\n")

@@ -1,7 +1,9 @@
 # A SLURM cluster (snakemake-executor-plugin-slurm, installed by .ci/setup):
 #   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
-# One job per coupled run, one core each (pimpleFoam runs serial). Set slurm_account /
-# slurm_partition for your site.
+# One job per coupled run, one core each (pimpleFoam serial); to run pimpleFoam on N MPI
+# ranks in a job, give the rule N threads and cores: set-threads {fsi: N} and
+# cpus_per_task: N under its set-resources. Set slurm_account / slurm_partition for your
+# site.
 executor: slurm
 jobs: 100
 latency-wait: 60
