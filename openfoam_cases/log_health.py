@@ -15,6 +15,8 @@ __all__ = ["LogHealth", "fatal_message"]
 _NUMBER = rb"([-+]?(?:\d+\.?\d*(?:[eE][-+]?\d+)?|nan|inf))"
 _COURANT = re.compile(rb"Courant Number mean: \S+ max: " + _NUMBER)
 _CONTINUITY = re.compile(rb"time step continuity errors : sum local = " + _NUMBER)
+# OpenFOAM's words for a mesh the motion has folded (negative cell volumes, inverted faces)
+_MESH_FAULT = re.compile(rb"negative|inverted|wrongly oriented", re.I)
 
 
 def _float(b: bytes) -> float:
@@ -26,8 +28,8 @@ def _float(b: bytes) -> float:
 
 class LogHealth:
     """Scans a log for trouble; ``scan()`` returns (kind, message) of the first problem
-    found, kind "fatal" or "diverged", or None. The largest Courant number and continuity
-    error seen are kept."""
+    found, kind "fatal" or "diverged" (a blown-up solution or a folded mesh), or None.
+    The largest Courant number and continuity error seen are kept."""
 
     def __init__(self, log_path: Path, max_courant: float, max_continuity: float):
         self.log_path = Path(log_path)
@@ -48,6 +50,9 @@ class LogHealth:
         chunk = chunk[:cut]
         self._pos += cut
         if b"FOAM FATAL" in chunk:
+            at = chunk.rfind(b"FOAM FATAL")
+            if _MESH_FAULT.search(chunk[at : at + 2000]):  # cells folded by the motion
+                return "diverged", "pimpleFoam stopped on an invalid mesh"
             return "fatal", "pimpleFoam reported a fatal error"
         for m in _COURANT.finditer(chunk):
             co = _float(m.group(1))

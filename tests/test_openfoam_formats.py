@@ -171,3 +171,26 @@ def test_patch_sample_reader_matches_pyvista():
     np.testing.assert_allclose(tau, surf.cell_data["wallShearStress"], rtol=1e-12)
     # the faces are 1 cm deep and tile the flap: 0.58 m long in all, give or take its bend
     assert 0.99e-2 * 0.58 < area.sum() < 1.1e-2 * 0.58
+
+
+def test_log_health_tells_a_folded_mesh_from_other_fatal_errors(tmp_path):
+    """A FOAM FATAL about the mesh (OpenFOAM's own wording in its motion code) is a
+    divergence, other fatal errors are failures, and a Courant number past the limit is
+    a divergence; a clean log is healthy."""
+    from openfoam_cases.log_health import LogHealth
+
+    def scan(text):
+        log = tmp_path / "log"
+        log.write_text(text)
+        return LogHealth(log, max_courant=50.0, max_continuity=1e-2).scan()
+
+    step = "Courant Number mean: 0.01 max: 0.8\ntime step continuity errors : sum local = 1e-9\n"
+    assert scan(step) is None
+    folded = (
+        "--> FOAM FATAL ERROR:\n"
+        "negative cell volume. Error in mesh motion before topological change.\n"
+    )
+    assert scan(step + folded)[0] == "diverged"
+    other = "--> FOAM FATAL ERROR:\ncannot find file \"0/U\"\n"
+    assert scan(step + other)[0] == "fatal"
+    assert scan("Courant Number mean: 3 max: 75\n")[0] == "diverged"

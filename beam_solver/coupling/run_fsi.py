@@ -138,8 +138,7 @@ class RunStopped(RuntimeError):
 def _remedy(exc: Exception, scene: Scene) -> str:
     from openfoam_cases import FluidDiverged, FluidFailed
 
-    text = str(exc)
-    if isinstance(exc, FluidDiverged) or "negative" in text.lower():
+    if isinstance(exc, FluidDiverged):  # a blown-up solution or a folded mesh
         return (
             f"the flow or its mesh broke down: try a smaller fluid.dt (now {scene.fluid.dt:g} s) "
             "or fluid.max_courant, or fluid.mesh_motion: sbr_stress (keeps the cells valid to "
