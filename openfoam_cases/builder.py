@@ -222,6 +222,7 @@ def write_solver_controls(case: Path, fluid: Fluid) -> None:
         for field in ("p", "U"):
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
             pimple["residualControl"][field]["relTol"] = float(fluid.outer_relative_tolerance)
+        f["solvers"]['"pcorr.*"']["tolerance"] = float(fluid.mesh_flux_tolerance)
 
 
 def _refinement(fluid: Fluid) -> float:

@@ -104,6 +104,12 @@ class Fluid(_Section):
         "loop before the coupling converges (0.02: every step unconverged after 2 iterations)",
     )
     correctors: PositiveInt = Field(default=3, description="PIMPLE pressure correctors")
+    mesh_flux_tolerance: PositiveFloat = Field(
+        default=1e-5,
+        description="tolerance of correctPhi's pcorr solve after each mesh motion (GAMG's "
+        "normalised residual, which starts at 1 on every corrector, also when the mesh "
+        "did not move)",
+    )
     non_orthogonal_correctors: Annotated[int, Field(ge=0)] = Field(
         default=1, description="non-orthogonal correctors"
     )

@@ -36,6 +36,7 @@ _WARM_CONTROLS = (
     "outer_correctors",
     "outer_tolerance",
     "outer_relative_tolerance",
+    "mesh_flux_tolerance",
     "correctors",
     "non_orthogonal_correctors",
 )
