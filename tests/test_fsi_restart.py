@@ -183,6 +183,25 @@ def test_time_span_caps_a_run_from_where_it_starts(tmp_path):
     assert warm["end_time"] == pytest.approx(0.010)
 
 
+def test_a_warm_start_stopped_before_its_first_checkpoint_starts_again_from_its_source(
+    tmp_path,
+):
+    """Killed after its case was copied but before its first restart point was written,
+    the same warm-start command starts from the source again (not from rest)."""
+    import shutil
+
+    data = {**SCENE, "time": {"end": 0.01, "rho_inf": 0.8}}
+    run_fsi(parse_scene(data), tmp_path / "a", progress=False)
+    longer = parse_scene({**data, "time": {"end": 0.015, "rho_inf": 0.8}})
+    run_fsi(longer, tmp_path / "b", progress=False, warm_start=tmp_path / "a")
+    for name in ("checkpoints", "warm_start.json", "summary.json", "beam.npz"):
+        p = tmp_path / "b" / name
+        shutil.rmtree(p) if p.is_dir() else p.unlink()  # as if killed at its start
+    again = run_fsi(longer, tmp_path / "b", progress=False, warm_start=tmp_path / "a")
+    assert again["warm_start"]["time"] == pytest.approx(0.01)
+    assert np.load(tmp_path / "b/beam.npz")["t"][0] == pytest.approx(0.01)
+
+
 def test_a_warm_start_may_change_the_time_step_but_not_the_mesh(tmp_path):
     data = {**SCENE, "time": {"end": 0.005, "rho_inf": 0.8}}
     run_fsi(parse_scene(data), tmp_path / "a", progress=False)

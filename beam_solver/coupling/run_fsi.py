@@ -36,6 +36,7 @@ from .lco import Settled, lco_summary, on_limit_cycle
 from .restart import (
     CHECKPOINTS,
     CheckpointWriter,
+    has_restart_point,
     latest_checkpoint_time,
     latest_restart,
     prune_checkpoints,
@@ -196,6 +197,15 @@ def run_fsi(
     warm = None
     if warm_start is not None and restart_changed and (out_dir / "fluid").exists():
         overwrite = overwrite or not _holds_this_run(out_dir, scene)
+    if (
+        warm_start is not None
+        and not overwrite
+        and (out_dir / "fluid").exists()
+        and not has_restart_point(out_dir, scene.fluid.dt)
+    ):
+        # a warm start stopped before its first restart point: start it again from its
+        # source (a resume would find no point and start from rest)
+        overwrite = True
     if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
         case, warm, warm_scene = warm_case(scene, out_dir, Path(warm_start), say)
         checkpoint = None
