@@ -5,8 +5,9 @@
 Each argument is a finished coupled run folder (``python -m beam_solver fsi ... --out
 DIR``) over the same time window, e.g. warm-started from one limit cycle, one of them
 with a changed setting. Per run: steps, coupling iterations and outer correctors a step,
-unconverged steps, pimpleFoam's CPU time a step (its log's ExecutionTime, which holds
-when other jobs share the machine, unlike wall time), the tip's largest deflection and
+unconverged steps, pimpleFoam's CPU time a step and a simulated second (its log's
+ExecutionTime, which holds when other jobs share the machine, unlike wall time; the
+change against the base is per simulated second), the tip's largest deflection and
 the largest voltage; against the base, the largest difference of the tip deflection and
 of the voltage over the window, each relative to the base's largest value.
 """
@@ -53,6 +54,9 @@ def row(run: Path, base: Path | None) -> dict:
         "correctors_per_step": round(c["outer_correctors_mean"], 3),
         "unconverged_steps": c["unconverged_steps"],
         "fluid_cpu_per_step_s": round(fluid_cpu_per_step(run), 4),
+        "fluid_cpu_per_simulated_s": round(
+            fluid_cpu_per_step(run) * c["steps"] / float(t[-1] - t[0]), 1
+        ),
         "tip_max_m": float(np.abs(tip).max()),
         "voltage_max_V": float(np.abs(v).max()),
     }
@@ -61,8 +65,10 @@ def row(run: Path, base: Path | None) -> dict:
         on = np.interp(tb, t, tip), np.interp(tb, t, v)
         r["tip_difference_rel"] = float(np.abs(on[0] - tipb).max() / np.abs(tipb).max())
         r["voltage_difference_rel"] = float(np.abs(on[1] - vb).max() / np.abs(vb).max())
-        cpu_b = fluid_cpu_per_step(base)
-        r["fluid_cpu_change_percent"] = round(100 * (r["fluid_cpu_per_step_s"] / cpu_b - 1), 1)
+        b = row(base, None)
+        r["fluid_cpu_change_percent"] = round(
+            100 * (r["fluid_cpu_per_simulated_s"] / b["fluid_cpu_per_simulated_s"] - 1), 1
+        )
     return r
 
 
