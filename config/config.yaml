@@ -21,7 +21,12 @@ set:
   time.span: 0.8
 accuracy: coarse
 accuracy_levels:
-  coarse: {fluid.mesh: coarse, fluid.dt: 4.0e-4, coupling.tolerance: 1.0e-4}
+  # coarse: PIMPLE's outer loop to 1e-4 and correctPhi's pcorr to 1e-2 (the base scene has
+  # 1e-6 and 1e-5): 16.8 m/s from rest to the same limit cycle (frequency and amplitude
+  # within 0.01 %, voltage 0.03 %), 4.8 instead of 6.2 outer correctors a step, 13-25 %
+  # less fluid CPU (benchmarks/measured/levers.json)
+  coarse: {fluid.mesh: coarse, fluid.dt: 4.0e-4, coupling.tolerance: 1.0e-4,
+           fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2}
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
