@@ -84,13 +84,16 @@ def long_run_row(periods=200):
 def coupled_row(run_dir: Path) -> dict:
     """A coupled OpenFOAM run of the table (a range end, 20 m/s): its outcome, steps,
     unconverged steps, worst mesh over its written times, largest short-wave rotation."""
+    # a study's run folder is <condition>/fsi: name it by its condition
+    name = run_dir.parent.name if run_dir.name == "fsi" else run_dir.name
     r = run_row(run_dir, mesh=True)
     if r is None:
-        return {"case": run_dir.name, "outcome": "no checkpoint yet"}
+        return {"case": name, "outcome": "no checkpoint yet"}
     keep = ("steps", "unconverged_steps", "iterations_per_step", "correctors_per_step",
             "tip_rotation_max_rad", "short_wave_rotation_max_rad", "max_non_orthogonality",
-            "wrongly_oriented_faces", "mesh_valid", "frequency_hz", "tip_amplitude_m")  # fmt: skip
-    row = {"case": run_dir.name, "outcome": r["state"], "seconds": r["wall_of_steps_s"],
+            "wrongly_oriented_faces", "checkmesh_failed_times", "mesh_valid", "frequency_hz",
+            "tip_amplitude_m")  # fmt: skip
+    row = {"case": name, "outcome": r["state"], "seconds": r["wall_of_steps_s"],
            "simulated_to_s": r["simulated_to_s"]}  # fmt: skip
     row.update({k: r[k] for k in keep if k in r})
     return row
