@@ -161,7 +161,13 @@ def main():
         robust = study_dir / "robust.csv"
         if study == args.studies[0] and robust.exists():
             rr = read_csv(robust)
-            L += ["### One design for every condition (one-way, from the same psi fields)", ""]
+            L += [
+                "### One design for every condition (one-way, from the same psi fields)",
+                "",
+                "Power and load are for the scene's `beam.width` (the paper's plane model: "
+                "1 m): the power scales with the width, the optimal R with its inverse.",
+                "",
+            ]
             for goal in ("worst_case", "mean"):
                 g = [r for r in rr if r["goal"] == goal]
                 if not g:
