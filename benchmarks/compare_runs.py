@@ -41,10 +41,12 @@ def tip_and_voltage(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return d["t"], d["z"][:, -1] - z0, d["voltage"]
 
 
-def row(run: Path, base: Path | None) -> dict:
+def row(run: Path, base: tuple[dict, tuple] | None = None) -> dict:
+    """A run's row; with ``base`` (its row and its tip_and_voltage) the changes against it."""
     s = json.loads((run / "summary.json").read_text())
     c = s["coupling"]
     t, tip, v = tip_and_voltage(run)
+    cpu = fluid_cpu_per_step(run)
     r = {
         "run": run.name,
         "start_s": float(t[0]),
@@ -53,19 +55,16 @@ def row(run: Path, base: Path | None) -> dict:
         "iterations_per_step": round(c["iterations_mean"], 3),
         "correctors_per_step": round(c["outer_correctors_mean"], 3),
         "unconverged_steps": c["unconverged_steps"],
-        "fluid_cpu_per_step_s": round(fluid_cpu_per_step(run), 4),
-        "fluid_cpu_per_simulated_s": round(
-            fluid_cpu_per_step(run) * c["steps"] / float(t[-1] - t[0]), 1
-        ),
+        "fluid_cpu_per_step_s": round(cpu, 4),
+        "fluid_cpu_per_simulated_s": round(cpu * c["steps"] / float(t[-1] - t[0]), 1),
         "tip_max_m": float(np.abs(tip).max()),
         "voltage_max_V": float(np.abs(v).max()),
     }
-    if base is not None and base != run:
-        tb, tipb, vb = tip_and_voltage(base)
+    if base is not None:
+        b, (tb, tipb, vb) = base
         on = np.interp(tb, t, tip), np.interp(tb, t, v)
         r["tip_difference_rel"] = float(np.abs(on[0] - tipb).max() / np.abs(tipb).max())
         r["voltage_difference_rel"] = float(np.abs(on[1] - vb).max() / np.abs(vb).max())
-        b = row(base, None)
         r["fluid_cpu_change_percent"] = round(
             100 * (r["fluid_cpu_per_simulated_s"] / b["fluid_cpu_per_simulated_s"] - 1), 1
         )
@@ -78,7 +77,9 @@ def main(argv=None):
     ap.add_argument("runs", type=Path, nargs="+", help="run folders with one setting changed")
     ap.add_argument("--out", help="output path without extension (default: print only)")
     args = ap.parse_args(argv)
-    rows = [row(args.base, None)] + [row(r, args.base) for r in args.runs]
+    base = row(args.base)
+    against = (base, tip_and_voltage(args.base))
+    rows = [base] + [row(r, against) for r in args.runs]
     if args.out:
         write_rows(args.out, rows)
     for r in rows:

@@ -19,7 +19,15 @@ from foamlib import FoamFile
 
 from .foam import run_utility
 
-__all__ = ["decomposed_parts", "decompose", "gather_times", "remove_times_after", "mpi_command"]
+__all__ = [
+    "decomposed_parts",
+    "decompose",
+    "undecompose",
+    "remove_decomposition",
+    "gather_times",
+    "remove_times_after",
+    "mpi_command",
+]
 
 
 def decomposed_parts(case: Path) -> int:
@@ -41,12 +49,21 @@ def _write_dict(case: Path, parts: int) -> None:
 def decompose(case: Path, parts: int) -> None:
     """Decompose the case's latest time into ``parts`` (an older decomposition is first
     brought back into the case folder, then replaced)."""
-    case = Path(case)
-    gather_times(case)
-    for p in case.glob("processor[0-9]*"):
-        shutil.rmtree(p)
+    undecompose(case)
     _write_dict(case, parts)
     run_utility("decomposePar", case, ["-force", "-latestTime"])
+
+
+def undecompose(case: Path) -> None:
+    """Bring a decomposition's new times back into the case folder, then remove it."""
+    gather_times(case)
+    remove_decomposition(case)
+
+
+def remove_decomposition(case: Path) -> None:
+    """Remove the ``processor*`` folders (their times are lost)."""
+    for p in Path(case).glob("processor[0-9]*"):
+        shutil.rmtree(p)
 
 
 def gather_times(case: Path) -> None:

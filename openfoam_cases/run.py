@@ -38,7 +38,14 @@ from .exchange import ExchangeTimeout, FileExchange
 from .foam import FoamError, foam_env, log_tail
 from .log_health import LogHealth, fatal_message
 from .lumped_point import format_positions
-from .parallel import decompose, decomposed_parts, gather_times, mpi_command
+from .parallel import (
+    decompose,
+    decomposed_parts,
+    gather_times,
+    mpi_command,
+    remove_decomposition,
+    undecompose,
+)
 from .shim import find_shim, warn_no_shim
 from .traction import TractionSampler
 
@@ -250,15 +257,12 @@ class FluidRun:
                 if d.time > 0:
                     shutil.rmtree(d.path)
             shutil.rmtree(path / "postProcessing", ignore_errors=True)
-            for proc in path.glob("processor[0-9]*"):
-                shutil.rmtree(proc)
+            remove_decomposition(path)
         parts = decomposed_parts(path)
         if self.processes > 1 and parts != self.processes:
             decompose(path, self.processes)
         elif self.processes == 1 and parts:  # a parallel run resumed serially
-            gather_times(path)
-            for proc in path.glob("processor[0-9]*"):
-                shutil.rmtree(proc)
+            undecompose(path)
         if self.end_time is not None:
             with FoamFile(path / "system/controlDict") as f:
                 f["endTime"] = float(self.end_time)

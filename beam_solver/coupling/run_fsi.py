@@ -307,10 +307,11 @@ def run_fsi(
         tip_rotation = float(np.max(np.abs(recorder.d[: recorder.n, -1])))
         kept = latest_checkpoint_time(out_dir)
         cause = str(exc).split("\n")[0]
+        remedy = _remedy(exc, scene)
         lines = [
             f"stopped in step {last.step + 1} (after t = {last.t:.6g} s; largest tip rotation "
             f"so far {tip_rotation:.3g} rad): {cause}",
-            f"remedy: {_remedy(exc, scene)}",
+            f"remedy: {remedy}",
         ]
         if kept is not None:
             lines.append(f"checkpoint kept: t = {kept:g} s in {out_dir}")
@@ -326,7 +327,7 @@ def run_fsi(
                 "tip_rotation_max_rad": tip_rotation,
                 "cause": cause,
                 "kind": type(exc).__name__,
-                "remedy": _remedy(exc, scene),
+                "remedy": remedy,
                 "checkpoint_t_s": kept,
             },
         )

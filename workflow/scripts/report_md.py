@@ -69,13 +69,12 @@ def cost_rows(study_dir, conditions):
         c = s.get("coupling", {})
         parts = [c.get(k, 0.0) for k in ("seconds_fluid", "seconds_beam", "seconds_exchange")]
         total = sum(parts) or 1.0
-        # every step of the record, over all attempts of a resumed run (the job's own
-        # time is its last attempt's)
-        steps_wall = total + c.get("seconds_accelerator", 0.0) if c else None
         rows.append(
             [
                 cond,
-                fmt(steps_wall, ".0f") if c else "-",
+                # every step of the record, over all attempts of a resumed run (the job's
+                # own time is its last attempt's)
+                fmt(total + c.get("seconds_accelerator", 0.0), ".0f") if c else "-",
                 fmt(jobs.get("fsi", jobs.get("beam")), ".0f"),
                 fmt(sum(v for k, v in jobs.items() if k.startswith("range_")), ".0f"),
                 fmt(s.get("end_time"), ".3f"),
