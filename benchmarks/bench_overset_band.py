@@ -160,18 +160,23 @@ def build(args, root: Path) -> Path:
     write_dict(case / "system/blockMeshDict", m.block_mesh_dict())
     run_utility("blockMesh", case)
     run_utility("mergeMeshes", case, [str(case), str(band), "-overwrite"])
-    _fields(case, band)
+    _fields(case, band, args.outer)
     _controls(case)
     _lumped_axis(case, args.after)
     return case
 
 
-def _fields(case: Path, band: Path) -> None:
+def _fields(case: Path, band: Path, outer: str) -> None:
     zero = [0.0, 0.0, 0.0]
+    # "free": the band's outer edge takes what the Laplacian gives it (zero normal
+    # gradient), so only the flag's patches are lumped (and summed into its forces)
+    edge = {"type": "zeroGradient"} if outer == "free" else None
     with FoamFieldFile(case / "0/pointDisplacement") as f:
         lumped = dict(f.boundary_field["flapTop"])
         bf = {k: {"type": "fixedValue", "value": zero} for k in OUTER}
         bf.update({k: lumped for k in ("flapTop", "flapBottom", "oversetBand")})
+        if edge is not None:
+            bf["oversetBand"] = edge
         bf["frontAndBack"] = {"type": "empty"}
         f.boundary_field = bf
     for name, value in (("U", zero), ("p", 0.0)):
@@ -195,7 +200,7 @@ def _fields(case: Path, band: Path) -> None:
             else:  # the band's cells follow its boundary points, fringe included
                 motion = {"type": "cellMotion", "value": zero}
                 bf = {k: motion for k in (*OUTER, "flapTop", "flapBottom")}
-                bf["oversetBand"] = {"patchType": "overset", **motion}
+                bf["oversetBand"] = {"patchType": "overset", **(edge or motion)}
             bf["frontAndBack"] = {"type": "empty"}
             f.boundary_field = bf
     write_dict(
@@ -266,6 +271,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--end", type=float, default=0.075, help="s")
     ap.add_argument("--dt", type=float, default=1e-3, help="s (the mesh motion alone)")
     ap.add_argument("--write-interval", type=float, default=0.005, help="s")
+    ap.add_argument("--outer", choices=("lumped", "free"), default="lumped",
+                    help="the band's outer edge: moved with the lumped points like a thick "
+                    "beam, or free (zero normal gradient of the displacement)")
     ap.add_argument("--work", type=Path, default=Path("/tmp/bench_overset_band"))
     ap.add_argument("--out", type=Path, required=True, help="record path (.json)")
     args = ap.parse_args(argv)
