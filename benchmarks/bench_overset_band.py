@@ -271,9 +271,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--end", type=float, default=0.075, help="s")
     ap.add_argument("--dt", type=float, default=1e-3, help="s (the mesh motion alone)")
     ap.add_argument("--write-interval", type=float, default=0.005, help="s")
-    ap.add_argument("--outer", choices=("lumped", "free"), default="lumped",
-                    help="the band's outer edge: moved with the lumped points like a thick "
-                    "beam, or free (zero normal gradient of the displacement)")
+    ap.add_argument(
+        "--outer",
+        choices=("lumped", "free"),
+        default="lumped",
+        help="the band's outer edge: moved with the lumped points like a thick "
+        "beam, or free (zero normal gradient of the displacement)",
+    )
     ap.add_argument("--work", type=Path, default=Path("/tmp/bench_overset_band"))
     ap.add_argument("--out", type=Path, required=True, help="record path (.json)")
     args = ap.parse_args(argv)
