@@ -57,6 +57,34 @@ def test_dry_run_job_counts(name, tmp_path):
         assert "fsi" not in counts and "warm_range" not in counts
 
 
+def _priorities(output: str, rule: str) -> dict[str, float]:
+    """Each job of ``rule`` in a dry run: its condition and priority."""
+    jobs = re.findall(
+        rf"^rule {rule}:\n(?:    .*\n)*?    wildcards: condition=(\w+).*\n    priority: (\S+)",
+        output,
+        re.M,
+    )
+    return {c: float(p) for c, p in jobs}
+
+
+def test_long_chains_of_coupled_runs_start_first(tmp_path):
+    """The default study's runs from rest that others warm-start from go before every warm
+    start (Snakemake would otherwise prefer the warm starts, the jobs with more input),
+    and a confirmed condition's ranking and range runs follow its run at once."""
+    proc = _snakemake("-n", "--configfile", str(ROOT / "config/config.yaml"), cwd=tmp_path)
+    out = proc.stdout + proc.stderr
+    fsi = _priorities(out, "fsi")
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    warm = cfg["warm_start_from"]
+    assert len(fsi) == 12
+    sources = {src for src in warm.values() if src not in warm}
+    assert min(fsi[c] for c in sources) > max(fsi[c] for c in warm)
+    for c, src in warm.items():  # a chain is longer than any of its parts
+        assert fsi[src] > fsi[c]
+    confirmed = _priorities(out, "warm_range")
+    assert set(confirmed) == set(cfg["confirm"]) and min(confirmed.values()) > 0
+
+
 def test_one_way_scene_runs_no_range_jobs(tmp_path):
     """The same study with nothing to confirm: one-way ranges are circuit solves only."""
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())

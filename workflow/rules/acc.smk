@@ -8,6 +8,7 @@
 checkpoint acc_rank:
     input:
         record,
+    priority: range_priority
     output:
         choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
         table=f"{COND_DIR}/acc/{{study}}/ranking_{{study}}.csv",

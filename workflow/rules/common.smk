@@ -104,6 +104,38 @@ def acc_twin(wildcards):
     return [f"{STUDY_DIR}/{wildcards.condition}/ranges/{wildcards.study}/acc/summary.json"]
 
 
+def _span(condition):
+    """Simulated seconds a condition's full-coverage run may take (time.span, else end)."""
+    t = SCENES[condition].time
+    return t.span if t.span is not None else t.end
+
+
+def run_priority(condition):
+    """The scheduler's priority of a condition's coupled runs: a rough length of the
+    longest chain of coupled runs that starts with this one (its own run, a warm start
+    taking half its span, then the runs that warm-start from it or confirm its ranges).
+    Snakemake otherwise prefers the jobs with the largest input, i.e. the warm starts, and
+    leaves a long run from rest and its dependants to the end, one core idle (measured in
+    the default study: the last run from rest started 46 min in, and its warm start ran
+    alone for 7 min)."""
+    warm_from = config.get("warm_start_from", {})
+    own = _span(condition) / (2 if condition in warm_from else 1)
+    after = [run_priority(c) for c, src in warm_from.items() if src == condition]
+    if any(range_names(condition, study) for study in STUDIES):
+        after.append(_span(condition) / 2)
+    return round(own + max(after, default=0.0), 6)
+
+
+def fsi_priority(wildcards):
+    return run_priority(wildcards.condition)
+
+
+def range_priority(wildcards):
+    """A study's ranking and its range runs, when it has range runs, follow the condition's
+    run at once (else they would wait for every other run to start)."""
+    return _span(wildcards.condition) / 2 if range_summaries(wildcards) else 0
+
+
 def warm_source(wildcards):
     """The full-coverage summary of the condition this one starts from ([] for none)."""
     src = config.get("warm_start_from", {}).get(wildcards.condition)

@@ -12,6 +12,7 @@ rule warm_range:
         source=f"{COND_DIR}/fsi/summary.json",
         choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
         twin=acc_twin,
+    priority: range_priority
     output:
         summary=f"{COND_DIR}/ranges/{{study}}/{{range}}/summary.json",
     params:

@@ -15,6 +15,7 @@ rule fsi:
     params:
         run_dir=f"{COND_DIR}/fsi",
         warm=warm_start_arg,
+    priority: fsi_priority
     log:
         f"logs/{NAME}/{{condition}}/fsi.log",
     benchmark:
