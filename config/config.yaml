@@ -24,12 +24,13 @@ accuracy_levels:
   # coarse: PIMPLE's outer loop to 1e-4 and correctPhi's pcorr to 1e-2 (the base scene has
   # 1e-6 and 1e-5): 16.8 m/s from rest to the same limit cycle (frequency and amplitude
   # within 0.01 %, voltage 0.03 %), 4.8 instead of 6.2 outer correctors a step, 13-25 %
-  # less fluid CPU (benchmarks/measured/levers.json); the pressure solves to 1e-6 (relTol
-  # 0.05 before the last; the base scene has 1e-7 and 0.01): 10 % less fluid CPU on the
-  # 16.8 m/s limit cycle, tip and voltage within 4e-5 and 3e-4 of their peaks
+  # less fluid CPU (benchmarks/measured/levers.json). The pressure solves keep the base
+  # scene's 1e-7 (relTol 0.01): 1e-6 and 0.05 saved 10 % of the fluid CPU on one period of
+  # the 16.8 m/s limit cycle, but in the whole study 15.6 m/s then ended 15 steps in a row
+  # with PIMPLE's loop done and the interface not (residual growing 1.5e-4 -> 7.9e-3,
+  # short-wave rotation 0.009 rad instead of 0.002) before it recovered
   coarse: {fluid.mesh: coarse, fluid.dt: 4.0e-4, coupling.tolerance: 1.0e-4,
-           fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2,
-           fluid.pressure_tolerance: 1.0e-6, fluid.pressure_relative_tolerance: 0.05}
+           fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2}
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
