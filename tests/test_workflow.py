@@ -81,6 +81,8 @@ def test_long_chains_of_coupled_runs_start_first(tmp_path):
     assert min(fsi[c] for c in sources) > max(fsi[c] for c in warm)
     for c, src in warm.items():  # a chain is longer than any of its parts
         assert fsi[src] > fsi[c]
+    scenes = _priorities(out, "check_scene")  # every scene checked before any run starts
+    assert len(scenes) == 12 and min(scenes.values()) > max(fsi.values())
     confirmed = _priorities(out, "warm_range")
     assert set(confirmed) == set(cfg["confirm"]) and min(confirmed.values()) > 0
 

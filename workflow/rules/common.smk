@@ -126,6 +126,10 @@ def run_priority(condition):
     return round(own + max(after, default=0.0), 6)
 
 
+#: above every run's priority (run_priority is in simulated seconds: at most a few)
+SCENE_PRIORITY = 1000
+
+
 def fsi_priority(wildcards):
     return run_priority(wildcards.condition)
 

@@ -6,6 +6,9 @@
 rule check_scene:
     input:
         BASE_SCENE,
+    # before every coupled run (a few seconds each): rule priorities do not pass to the
+    # jobs a run needs, so a run whose scene is not checked yet cannot be chosen first
+    priority: SCENE_PRIORITY
     output:
         f"{COND_DIR}/scene.json",
     params:
