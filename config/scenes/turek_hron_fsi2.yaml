@@ -29,6 +29,9 @@ fluid:
 # with coupling.reuse 0). The default reuse of 8 steps gives the same limit cycle on the
 # coarse mesh (79.0 mm, 1.976 Hz) in 1.96 coupling iterations a step instead of 3.69;
 # it was harmful (iterations growing, failure at 2.08 s) only with nodal rotations.
+# Those runs had no viscous traction. With it (the default since) the coarse run gives
+# 75.4 mm at 1.966 Hz (to 4.5 s), and rho_inf 0.9 no longer breaks up (smooth to 4.3 s,
+# short-wave rotation at most 1.5e-3 rad): tests/test_turek_hron_fsi.py.
 coupling: {on_max_iterations: warn}
 time: {end: 6.0, rho_inf: 0.6}
 output: {stations: 101, every: 2}
