@@ -117,13 +117,17 @@ def run_priority(condition):
     Snakemake otherwise prefers the jobs with the largest input, i.e. the warm starts, and
     leaves a long run from rest and its dependants to the end, one core idle (measured in
     the default study: the last run from rest started 46 min in, and its warm start ran
-    alone for 7 min)."""
+    alone for 9.5 min)."""
     warm_from = config.get("warm_start_from", {})
     own = _span(condition) / (2 if condition in warm_from else 1)
     after = [run_priority(c) for c, src in warm_from.items() if src == condition]
-    if any(range_names(condition, study) for study in STUDIES):
-        after.append(_span(condition) / 2)
+    after += [_ranges_priority(condition, study) for study in STUDIES]
     return round(own + max(after, default=0.0), 6)
+
+
+def _ranges_priority(condition, study):
+    """A study's range runs (warm starts: half the span), 0 when it has none."""
+    return _span(condition) / 2 if range_names(condition, study) else 0
 
 
 #: above every run's priority (run_priority is in simulated seconds: at most a few)
@@ -137,7 +141,7 @@ def fsi_priority(wildcards):
 def range_priority(wildcards):
     """A study's ranking and its range runs, when it has range runs, follow the condition's
     run at once (else they would wait for every other run to start)."""
-    return _span(wildcards.condition) / 2 if range_summaries(wildcards) else 0
+    return _ranges_priority(wildcards.condition, wildcards.study)
 
 
 def warm_source(wildcards):
