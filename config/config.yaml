@@ -34,9 +34,15 @@ accuracy_levels:
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
-  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6}
-  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6}
-  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
+  # the three slowest runs from rest start with a 300 N pulse (45 mm at the tip instead of
+  # 5 mm): on 10.8 m/s the same limit cycle (frequency +0.3 %, amplitude 0.00 %, voltage
+  # +0.15 %) from 0.54 s instead of 0.82 s (benchmarks/measured/levers.json)
+  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6,
+                loads.pulse.force: 300.0}
+  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6,
+                loads.pulse.force: 300.0}
+  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6,
+                loads.pulse.force: 300.0}
   v15p0_r20p0: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2, time.span: 1.6}
   v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5, time.span: 1.6}
@@ -46,6 +52,19 @@ conditions:
   v15p6_r21p5: {fluid.inlet_velocity: 15.6, fluid.density: 21.5}
   v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
   v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
+time_step_scale:
+  # the slow branch (13-17 Hz against 22-25 Hz) at 1.5625 times the level's step: 6.25e-4 s
+  # on the coarse level, 92-121 steps a period, about the 100 of the fast branch at 4e-4 s.
+  # One period on the limit cycles of 10.3 and 14.2 m/s: 39 and 36 % less fluid CPU, tip
+  # peak +0.14 and +0.15 %, voltage peak -0.02 and -0.7 %, no unconverged step
+  v10p3_r17p5: 1.5625
+  v11p5_r18p3: 1.5625
+  v12p1_r18p7: 1.5625
+  v10p8_r21p2: 1.5625
+  v11p0_r19p5: 1.5625
+  v12p8_r17p2: 1.5625
+  v13p4_r20p6: 1.5625
+  v14p2_r18p0: 1.5625
 warm_start_from:
   # a neighbour's limit cycle is a good start only for a close neighbour: 15.6 and 15.0 m/s
   # from 16.8 and 16.3 settle in 6-7 periods, but 14.2 from 15.6 and 13.4 from 15.0 (a

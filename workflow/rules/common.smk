@@ -1,4 +1,5 @@
 # The only place that turns the configuration into scenes, modes and paths.
+import functools
 import json
 import re
 from pathlib import Path
@@ -34,33 +35,51 @@ for _c, _src in config.get("warm_start_from", {}).items():
             f"config: warm_start_from: {_c}: {_src}: both must be conditions, and differ "
             f"({', '.join(CONDITIONS)})"
         )
+for _c in config.get("time_step_scale", {}):
+    if _c not in CONDITIONS:
+        raise ValueError(
+            f"config: time_step_scale: '{_c}' is not a condition ({', '.join(CONDITIONS)})"
+        )
 for _c in config.get("confirm", []):
     if _c not in CONDITIONS:
         raise ValueError(f"config: confirm: '{_c}' is not a condition ({', '.join(CONDITIONS)})")
 
 
+@functools.cache
 def overrides(condition):
-    """The --set overrides of a condition: study-wide, accuracy level, the condition's."""
+    """The --set overrides of a condition: study-wide, accuracy level, the condition's,
+    then its time_step_scale on the fluid.dt that these give."""
     merged = {
         **config.get("set", {}),
         **config["accuracy_levels"][config["accuracy"]],
         **CONDITIONS[condition],
     }
-    return [f"{k}={json.dumps(v)}" for k, v in merged.items()]
+    unscaled = [f"{k}={json.dumps(v)}" for k, v in merged.items()]
+    scale = config.get("time_step_scale", {}).get(condition)
+    if scale is None:
+        return unscaled
+    # the step the level (or the base scene) gives, so that each level keeps its own
+    # steps a period on the scaled conditions
+    dt = _scene_of(unscaled, condition).fluid.dt
+    return [*unscaled, f"fluid.dt={float(dt) * float(scale):.12g}"]
 
 
 def set_args(condition):
     return " ".join(f"--set '{o}'" for o in overrides(condition))
 
 
-def _scene(condition):
+def _scene_of(sets, condition):
     try:
-        return load_scene(BASE_SCENE, overrides(condition))
+        scene = load_scene(BASE_SCENE, sets)
     except SceneError as exc:
         raise ValueError(f"config: conditions: {condition}: {exc}") from None
+    if condition in config.get("time_step_scale", {}) and scene.fluid is None:
+        raise ValueError(f"config: time_step_scale: {condition}: the scene has no fluid")
+    return scene
 
 
-SCENES = {c: _scene(c) for c in CONDITIONS}
+SCENES = {c: _scene_of(overrides(c), c) for c in CONDITIONS}
+
 
 
 def coupled(condition):

@@ -82,6 +82,14 @@ properties:
       conditions not named start from rest
     additionalProperties: {type: string}
     default: {}
+  time_step_scale:
+    type: object
+    description: >-
+      condition -> factor on its accuracy level's fluid.dt: a condition whose flag
+      flutters more slowly keeps the level's steps a period with a longer step; conditions
+      not named take the level's fluid.dt
+    additionalProperties: {type: number, exclusiveMinimum: 0}
+    default: {}
   warm_periods:
     type: number
     exclusiveMinimum: 0
