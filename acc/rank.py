@@ -313,10 +313,18 @@ def rank_study(
     x = as_stations(x)
     Q = as_field(Q, x.size)
     t = as_times(t, Q.shape[1])
-    cands, settings, notes = study_candidates(
-        study, x, Q, length=length, x_mid=x_mid, coverages=coverages, min_length=min_length
-    )
     T = lco_period(t, Q)
+    # The criterion reads the limit cycle, the last min_periods periods (those whose
+    # voltages the steady test compares), not the start: a start pulse bends the flag
+    # in higher modes, and a max over the whole record would take its curvature
+    cycle = t >= t[-1] - min_periods * T
+    if cycle.sum() < 2:
+        cycle = np.ones_like(t, dtype=bool)
+    Q_cycle = Q[:, cycle]
+    cands, settings, notes = study_candidates(
+        study, x, Q_cycle, length=length, x_mid=x_mid, coverages=coverages,
+        min_length=min_length,
+    )  # fmt: skip
     theta, c, R = constants.theta, constants.c, constants.R
     constraint = {
         "tip": {"x2": float(x[-1])},
@@ -336,7 +344,7 @@ def rank_study(
     cands.append(("exact optimum by voltage", "exact-voltage", float(ex.x1[kv]), float(ex.x2[kv])))
     cands.append(("exact optimum by power", "exact-power", float(ex.x1[kp]), float(ex.x2[kp])))
     ranges = np.array([[c_[2], c_[3]] for c_ in cands])
-    alpha = averaged_curvatures(x, Q, ranges)
+    alpha = averaged_curvatures(x, Q_cycle, ranges)
     phi = voltages(t, x, Q, ranges, theta, c, R, period=T)
     sm = steady_metrics(t, phi, R, period=T, rtol=rtol, min_periods=min_periods)
     # A range whose voltage has not settled is kept in the table without a peak or a
@@ -366,7 +374,10 @@ def rank_study(
     ]
     chosen = next(r for r in rows if r.kind == "acc")
     rows.sort(key=lambda r: r.rank_voltage)
-    settings = {**settings, "station_span_m": float(span), "rtol": rtol, "min_periods": min_periods}
+    settings = {
+        **settings, "station_span_m": float(span), "rtol": rtol, "min_periods": min_periods,
+        "criterion_window_s": [float(t[cycle][0]), float(t[-1])],
+    }  # fmt: skip
     return Ranking(
         study=study, rows=rows, chosen=chosen, period=T, exact=ex, settings=settings, notes=notes
     )

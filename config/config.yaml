@@ -6,7 +6,8 @@
 # two-way, warm-started from the limit cycle. config/paper.yaml runs every range two-way.
 # The two fastest conditions start from rest (a 40 N pulse, about 7 mm at the tip), the
 # next two from their limit cycles (warm_start_from), the slow branch from rest except
-# four close neighbours. time.span caps a
+# four close neighbours, and at a longer fluid step (time_step_scale), so that it keeps the
+# fast branch's steps a period. time.span caps a
 # run at 0.8 s from where it starts (time.end is then no cap); 1.6 s below 15 m/s, where
 # the flag flutters on another branch (about 12.5 Hz instead of 22-24 Hz) that grows more
 # slowly and whose four steady periods take twice as long.
@@ -34,15 +35,9 @@ accuracy_levels:
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
-  # the three slowest runs from rest start with a 300 N pulse (45 mm at the tip instead of
-  # 5 mm): on 10.8 m/s the same limit cycle (frequency +0.3 %, amplitude 0.00 %, voltage
-  # +0.15 %) from 0.54 s instead of 0.82 s (benchmarks/measured/levers.json)
-  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6,
-                loads.pulse.force: 300.0}
-  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6,
-                loads.pulse.force: 300.0}
-  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6,
-                loads.pulse.force: 300.0}
+  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6}
+  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6}
+  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
   v15p0_r20p0: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2, time.span: 1.6}
   v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5, time.span: 1.6}

@@ -293,6 +293,27 @@ def test_an_unsettled_range_stays_unranked_and_the_study_goes_on():
     assert any(n.startswith("left unranked") for n in ranking.notes)
 
 
+def test_the_criterion_reads_the_limit_cycle_not_a_start_transient():
+    """A start pulse that bends the tip region far more than the limit cycle does, and
+    decays: the ACC choice is the limit cycle's, and the answer with the transient equals
+    the answer on the limit cycle alone."""
+    from acc.params import CircuitConstants
+    from acc.rank import rank_study
+
+    x = np.linspace(0.12, 0.7, 581)
+    t = np.linspace(0.0, 2.0, 4001)
+    w = 2 * np.pi * 10.0
+    cycle = np.outer(np.tanh((x - 0.40) / 0.03), np.sin(w * t))  # curvature at 0.40 m
+    # 10 times the cycle's curvature at 0.65 m, gone (e^-10) after the first 0.5 s
+    pulse = np.outer(np.tanh((x - 0.65) / 0.01), np.exp(-t / 0.05) * np.sin(3 * w * t))
+    constants = CircuitConstants(-5e-3, 2.6e-4, 5e4)
+    with_pulse = rank_study("length", t, x, 0.05 * (cycle + 3.0 * pulse), constants)
+    alone = rank_study("length", t, x, 0.05 * cycle, constants)
+    assert abs(0.5 * (with_pulse.chosen.x1 + with_pulse.chosen.x2) - 0.40) < 0.02
+    assert (with_pulse.chosen.x1, with_pulse.chosen.x2) == (alone.chosen.x1, alone.chosen.x2)
+    assert with_pulse.settings["criterion_window_s"][0] > 1.5  # the last 3 periods of 0.1 s
+
+
 def test_every_refused_option_is_named_with_its_value(tmp_path, capsys):
     bad = ["--rtol", "2", "--coverage", "50", "120", "--capacitance=-1e-4", "--length", "inf"]
     with pytest.raises(SystemExit) as info:

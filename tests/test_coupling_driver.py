@@ -109,3 +109,20 @@ def test_predictors_start_the_step_differently_and_end_alike(scene):
 def test_predictor_is_checked(scene):
     with pytest.raises(ValueError, match="predictor: expected"):
         _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-6), periods=0.1, predictor="cubic")
+
+
+def test_newton_restarts_from_the_steps_last_trial(scene, monkeypatch):
+    """Every solve of a step after the first starts Newton from the step's last trial: the
+    same motion as starting each from the committed state, in fewer Newton iterations."""
+    warm, a, _ = _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-9))
+    solve = DynamicBeam.solve_step
+    monkeypatch.setattr(
+        DynamicBeam, "solve_step", lambda self, dt, g1, guess=None: solve(self, dt, g1)
+    )
+    cold, b, _ = _coupled(scene, IQNILS(omega0=0.1, reuse=8, tol=1e-9))
+    np.testing.assert_allclose(a[:, 1], b[:, 1], atol=1e-6 * np.abs(a[:, 1]).max())
+    # the coupling's own iterations may differ by one where a residual sits at tol
+    its = [sum(r.iterations for r in d.records) for d in (warm, cold)]
+    assert abs(its[0] - its[1]) <= 0.05 * its[1], its
+    n_warm, n_cold = warm.beam.stats.newton_iterations, cold.beam.stats.newton_iterations
+    assert n_warm < 0.9 * n_cold, (n_warm, n_cold)  # measured 1400 against 1635

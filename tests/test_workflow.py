@@ -116,6 +116,31 @@ def test_a_condition_warm_starts_from_its_neighbour(tmp_path):
     assert bad.returncode != 0 and "warm_start_from" in bad.stdout + bad.stderr
 
 
+def _last_dt(command_output: str) -> float:
+    return float(re.findall(r"--set 'fluid\.dt=([^']+)'", command_output)[-1])
+
+
+@pytest.mark.parametrize("level", ["coarse", "medium"])
+def test_slow_conditions_step_at_the_scaled_dt_of_each_level(level, tmp_path):
+    """A condition under time_step_scale runs at its level's fluid.dt times the factor, so
+    that every accuracy level keeps its steps a period there too; the others at the
+    level's dt."""
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    cfg["scene"] = str(ROOT / cfg["scene"])
+    cfg["accuracy"] = level
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    level_dt = cfg["accuracy_levels"][level]["fluid.dt"]
+    scaled = "v10p3_r17p5"
+    assert cfg["time_step_scale"][scaled] > 1 and "v16p8_r17p8" not in cfg["time_step_scale"]
+    for condition, factor in ((scaled, cfg["time_step_scale"][scaled]), ("v16p8_r17p8", 1)):
+        target = f"results/flag/{condition}/fsi/summary.json"
+        proc = _snakemake(target, "-n", "-p", "--configfile", str(path), cwd=tmp_path)
+        out = proc.stdout + proc.stderr
+        assert proc.returncode == 0, out[-3000:]
+        assert _last_dt(out) == pytest.approx(level_dt * factor, rel=1e-12)
+
+
 def test_slurm_profile_dry_run(tmp_path):
     pytest.importorskip("snakemake_executor_plugin_slurm")
     proc = _snakemake(
@@ -135,6 +160,8 @@ def test_slurm_profile_dry_run(tmp_path):
         ({"conditions": {"a": {"fluid.inlet_velocty": 3.0}}, "confirm": []}, "inlet_velocty"),
         ({"conditions": {"a": {"fluid.inlet_velocity": -3.0}}, "confirm": []}, "inlet_velocity"),
         ({"confirm": ["nowhere"]}, "nowhere"),
+        ({"time_step_scale": {"nowhere": 1.5}}, "nowhere"),
+        ({"time_step_scale": {"slow": -1.0}}, "time_step_scale"),
     ],
 )
 def test_bad_workflow_config_is_refused_naming_the_field(change, named, tmp_path):

@@ -87,6 +87,7 @@ class _Step:
     t: float
     dt: float
     x: np.ndarray | None = None  # last interface vector sent
+    d: np.ndarray | None = None  # the beam's last trial displacements in this step
     converged: bool = False
     iterations: int = 0  # coupling iterations until convergence
     correctors: int = 0  # fluid outer correctors after the first
@@ -167,7 +168,10 @@ class CouplingDriver:
     def _solve(self, load: np.ndarray) -> BeamState:
         st = self._step
         tic = time.perf_counter()
-        trial = self.beam.solve_step(st.dt, self._fluid_load(load, st.t))
+        # Newton starts from this step's last trial, a solution under nearly the same load
+        # (all solves of a step start from the same committed state): fewer iterations
+        trial = self.beam.solve_step(st.dt, self._fluid_load(load, st.t), guess=st.d)
+        st.d = trial.d
         st.beam += time.perf_counter() - tic
         return trial
 
