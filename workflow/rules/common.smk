@@ -35,14 +35,12 @@ for _c, _src in config.get("warm_start_from", {}).items():
             f"config: warm_start_from: {_c}: {_src}: both must be conditions, and differ "
             f"({', '.join(CONDITIONS)})"
         )
-for _c in config.get("time_step_scale", {}):
-    if _c not in CONDITIONS:
-        raise ValueError(
-            f"config: time_step_scale: '{_c}' is not a condition ({', '.join(CONDITIONS)})"
-        )
-for _c in config.get("confirm", []):
-    if _c not in CONDITIONS:
-        raise ValueError(f"config: confirm: '{_c}' is not a condition ({', '.join(CONDITIONS)})")
+for _key in ("confirm", "time_step_scale"):
+    for _c in config.get(_key, []):
+        if _c not in CONDITIONS:
+            raise ValueError(
+                f"config: {_key}: '{_c}' is not a condition ({', '.join(CONDITIONS)})"
+            )
 
 
 @functools.cache
@@ -60,8 +58,10 @@ def overrides(condition):
         return unscaled
     # the step the level (or the base scene) gives, so that each level keeps its own
     # steps a period on the scaled conditions
-    dt = _scene_of(unscaled, condition).fluid.dt
-    return [*unscaled, f"fluid.dt={float(dt) * float(scale):.12g}"]
+    fluid = _scene_of(unscaled, condition).fluid
+    if fluid is None:
+        raise ValueError(f"config: time_step_scale: {condition}: the scene has no fluid")
+    return [*unscaled, f"fluid.dt={float(fluid.dt) * float(scale):.12g}"]
 
 
 def set_args(condition):
@@ -70,16 +70,12 @@ def set_args(condition):
 
 def _scene_of(sets, condition):
     try:
-        scene = load_scene(BASE_SCENE, sets)
+        return load_scene(BASE_SCENE, sets)
     except SceneError as exc:
         raise ValueError(f"config: conditions: {condition}: {exc}") from None
-    if condition in config.get("time_step_scale", {}) and scene.fluid is None:
-        raise ValueError(f"config: time_step_scale: {condition}: the scene has no fluid")
-    return scene
 
 
 SCENES = {c: _scene_of(overrides(c), c) for c in CONDITIONS}
-
 
 
 def coupled(condition):
