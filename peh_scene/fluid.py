@@ -65,7 +65,7 @@ class Fluid(_Section):
     )
     domain: ChannelDomain = Field(default_factory=ChannelDomain)
     case: ExistingCase | None = Field(default=None, description="with geometry: existing")
-    mesh: Literal["coarse", "medium", "fine"] = Field(
+    mesh: Literal["coarse", "medium", "fine", "finer", "finest"] = Field(
         default="coarse", description="mesh level; each has about twice the cells of the one before"
     )
     cells_along_beam: PositiveInt | None = Field(

@@ -213,3 +213,31 @@ def test_a_warm_start_may_change_the_time_step_but_not_the_mesh(tmp_path):
     with pytest.raises(ValueError, match="differs from that of .* in fluid"):
         run_fsi(parse_scene(other_mesh), tmp_path / "c", progress=False,
                 warm_start=tmp_path / "a")  # fmt: skip
+
+
+def test_a_warm_start_may_switch_the_accuracy_levers(tmp_path):
+    """The accuracy study's levers on a limit cycle: the coupling tolerance, the beam
+    theory and the viscous traction change on a warm start; the run then loads the beam
+    with the pressure alone (its manifest says so)."""
+    data = {**SCENE, "time": {"end": 0.005, "rho_inf": 0.8}}
+    run_fsi(parse_scene(data), tmp_path / "a", progress=False)
+    levers = {
+        **data,
+        "beam": {**data["beam"], "theory": "linear"},
+        "coupling": {"tolerance": 1.0e-3},
+        "fluid": {**data["fluid"], "viscous_traction": False},
+        "time": {"end": 0.010, "rho_inf": 0.6},
+    }
+    summary = run_fsi(parse_scene(levers), tmp_path / "b", progress=False,
+                      warm_start=tmp_path / "a")  # fmt: skip
+    assert summary["warm_start"]["time"] == pytest.approx(0.005)
+    manifest = json.loads((tmp_path / "b/fluid/peh-case.json").read_text())
+    assert manifest["viscous_traction"] is False
+    # off and on again: the off run kept sampling the wall shear stress
+    off = {**data, "fluid": levers["fluid"], "time": {"end": 0.010, "rho_inf": 0.8}}
+    run_fsi(parse_scene(off), tmp_path / "off", progress=False, warm_start=tmp_path / "a")
+    back_on = {**data, "time": {"end": 0.013, "rho_inf": 0.8}}
+    again = run_fsi(parse_scene(back_on), tmp_path / "on", progress=False,
+                    warm_start=tmp_path / "off")  # fmt: skip
+    assert again["warm_start"]["time"] == pytest.approx(0.010)  # the off run's checkpoint
+    assert json.loads((tmp_path / "on/fluid/peh-case.json").read_text())["viscous_traction"]

@@ -235,14 +235,21 @@ class Accelerator(ABC):
         s.update({f"method.{k}": np.array(v, copy=True) for k, v in self._state().items()})
         return s
 
-    def restore(self, state: Mapping[str, ArrayLike]) -> None:
-        """Continue from ``state()`` of an accelerator of the same kind and settings."""
+    #: settings that decide when a step is done, not what the secant history holds: a
+    #: warm start may change them (the accuracy study's coupling tolerance)
+    _STOPPING = ("tol", "atol")
+
+    def restore(self, state: Mapping[str, ArrayLike], *, new_tolerance: bool = False) -> None:
+        """Continue from ``state()`` of an accelerator of the same kind and settings (but
+        for its tolerances, with ``new_tolerance``)."""
         s = {k: np.asarray(v) for k, v in state.items()}
         kind = str(s.get("kind", ""))
         if kind != self.kind:
             raise ValueError(f"restore: the state is of a {kind!r} accelerator, not {self.kind!r}")
         problems = []
         for name, value in self.settings.items():
+            if new_tolerance and name in self._STOPPING:
+                continue
             stored = s.get(f"settings.{name}")
             if stored is None or stored.item() != value:
                 shown = None if stored is None else stored.item()

@@ -230,7 +230,7 @@ def run_fsi(
         state = beam.start(
             b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
         )
-        accelerator.restore(warm.accelerator)
+        accelerator.restore(warm.accelerator, new_tolerance=True)
         recorder.add(state.t, state.d, state.phi)
     elif checkpoint is None:
         d0 = np.zeros(model.n_dofs)

@@ -42,6 +42,10 @@ _WARM_CONTROLS = (
     "correctors",
     "non_orthogonal_correctors",
 )
+#: the accuracy levers that a warm start may switch on a limit cycle (the fluid case and
+#: the beam's state carry over unchanged): the coupling's tolerance, the beam theory, and
+#: whether the wall shear stress is added to the load
+_WARM_LEVERS = {"coupling": ("tolerance",), "beam": ("theory",), "fluid": ("viscous_traction",)}
 
 
 def warm_case(scene: Scene, out_dir: Path, source: Path, say):
@@ -62,9 +66,11 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
 
     def same(section):
         a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
+        free = _WARM_LEVERS.get(section, ())
         if section == "fluid":  # the flow condition may change (a neighbouring condition)
-            for key in _WARM_CONDITION + _WARM_CONTROLS:
-                a.pop(key, None), b.pop(key, None)
+            free += _WARM_CONDITION + _WARM_CONTROLS
+        for key in free:
+            a.pop(key, None), b.pop(key, None)
         return a == b
 
     differ = [k for k in _WARM_SAME if not same(k)]
@@ -72,7 +78,8 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         raise ValueError(
             f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
             f"only circuit, time, the flow condition ({', '.join(_WARM_CONDITION)}) "
-            f"and the fluid's solver controls ({', '.join(_WARM_CONTROLS)}) may change"
+            f"the fluid's solver controls ({', '.join(_WARM_CONTROLS)}) and the levers "
+            f"{', '.join(f'{k}.{v}' for k, vs in _WARM_LEVERS.items() for v in vs)} may change"
         )
     new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
     new_controls = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONTROLS)
@@ -124,11 +131,32 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         from openfoam_cases.builder import write_solver_controls
 
         write_solver_controls(case_dir, scene.fluid)
+    if now["fluid"]["viscous_traction"] != was["fluid"]["viscous_traction"]:
+        sample = case_dir / "postProcessing" / SAMPLER / time_dir.name
+        _switch_viscous_traction(case_dir, scene.fluid.viscous_traction, sample.exists())
     write_json(out_dir / "scene.json", now)
     write_json(out_dir / WARM_START, {"source": str(source), "time": checkpoint.time})
     if say:
         say(f"warm start from {source} at t = {checkpoint.time:g} s")
     return FluidCase(case_dir), checkpoint, before
+
+
+def _switch_viscous_traction(case_dir: Path, on: bool, sampled: bool) -> None:
+    """The copied case's manifest says whether the run adds the wall shear stress. Off:
+    the case still samples it (the sampler stays in controlDict), the load ignores it.
+    On needs the source's sample of the start time."""
+    from dataclasses import replace
+
+    from openfoam_cases.case import MANIFEST_NAME, Manifest
+
+    path = case_dir / MANIFEST_NAME
+    manifest = Manifest.read(path)
+    if on and not sampled:
+        raise ValueError(
+            "warm start: fluid.viscous_traction: on needs a source that sampled the wall "
+            "shear stress (its own viscous_traction on)"
+        )
+    replace(manifest, viscous_traction=on).write(path)
 
 
 #: where a warm-started run records its source (it outlives resumptions)

@@ -14,8 +14,15 @@ from typing import Any
 
 __all__ = ["Block", "Patch", "Baffle", "BlockMesh2D", "Geometry", "MESH_LEVELS"]
 
-#: Refinement factor per direction of each mesh level (the cell count doubles per level).
-MESH_LEVELS: dict[str, float] = {"coarse": 1.0, "medium": 2.0**0.5, "fine": 2.0}
+#: Refinement factor per direction of each mesh level (the cell count doubles per level;
+#: finer has about the paper's 1e5 degrees of freedom, finest four times fine's cells).
+MESH_LEVELS: dict[str, float] = {
+    "coarse": 1.0,
+    "medium": 2.0**0.5,
+    "fine": 2.0,
+    "finer": 2.0**1.5,
+    "finest": 4.0,
+}
 
 
 @dataclass(frozen=True)

@@ -24,18 +24,21 @@ def _in_workflow(path):
 
 
 BASE_SCENE = _in_workflow(config["scene"])
-if config["accuracy"] not in config["accuracy_levels"]:
-    raise ValueError(
-        f"config: accuracy: '{config['accuracy']}' is not one of the accuracy_levels "
-        f"({', '.join(config['accuracy_levels'])})"
-    )
+LEVELS = {c: config.get("levels", {}).get(c, config["accuracy"]) for c in CONDITIONS}
+for _c, _level in {"accuracy": config["accuracy"], **config.get("levels", {})}.items():
+    if _level not in config["accuracy_levels"]:
+        where = "accuracy" if _c == "accuracy" else f"levels: {_c}"
+        raise ValueError(
+            f"config: {where}: '{_level}' is not one of the accuracy_levels "
+            f"({', '.join(config['accuracy_levels'])})"
+        )
 for _c, _src in config.get("warm_start_from", {}).items():
     if _c not in CONDITIONS or _src not in CONDITIONS or _c == _src:
         raise ValueError(
             f"config: warm_start_from: {_c}: {_src}: both must be conditions, and differ "
             f"({', '.join(CONDITIONS)})"
         )
-for _key in ("confirm", "time_step_scale"):
+for _key in ("confirm", "time_step_scale", "levels"):
     for _c in config.get(_key, []):
         if _c not in CONDITIONS:
             raise ValueError(
@@ -45,23 +48,28 @@ for _key in ("confirm", "time_step_scale"):
 
 @functools.cache
 def overrides(condition):
-    """The --set overrides of a condition: study-wide, accuracy level, the condition's,
-    then its time_step_scale on the fluid.dt that these give."""
+    """The --set overrides of a condition, one value a key in sorted order (so that a
+    config written back with its keys in another order plans the same jobs): study-wide,
+    then the condition's accuracy level, then the condition's own, each winning over the
+    one before; then its time_step_scale on the fluid.dt that these give."""
     merged = {
         **config.get("set", {}),
-        **config["accuracy_levels"][config["accuracy"]],
+        **config["accuracy_levels"][LEVELS[condition]],
         **CONDITIONS[condition],
     }
-    unscaled = [f"{k}={json.dumps(v)}" for k, v in merged.items()]
     scale = config.get("time_step_scale", {}).get(condition)
-    if scale is None:
-        return unscaled
-    # the step the level (or the base scene) gives, so that each level keeps its own
-    # steps a period on the scaled conditions
-    fluid = _scene_of(unscaled, condition).fluid
-    if fluid is None:
-        raise ValueError(f"config: time_step_scale: {condition}: the scene has no fluid")
-    return [*unscaled, f"fluid.dt={float(fluid.dt) * float(scale):.12g}"]
+    if scale is not None:
+        # the step the level (or the base scene) gives, so that each level keeps its own
+        # steps a period on the scaled conditions
+        fluid = _scene_of(_as_sets(merged), condition).fluid
+        if fluid is None:
+            raise ValueError(f"config: time_step_scale: {condition}: the scene has no fluid")
+        merged["fluid.dt"] = float(f"{float(fluid.dt) * float(scale):.12g}")
+    return _as_sets(merged)
+
+
+def _as_sets(merged):
+    return [f"{k}={json.dumps(merged[k])}" for k in sorted(merged)]
 
 
 def set_args(condition):

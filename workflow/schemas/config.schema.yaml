@@ -74,6 +74,13 @@ properties:
       two-way (warm start from the condition's limit cycle); [] for none
     items: {type: string}
     default: []
+  levels:
+    type: object
+    description: >-
+      condition -> its accuracy level (a key of accuracy_levels) instead of `accuracy`:
+      one study over several levels (config/accuracy.yaml)
+    additionalProperties: {type: string}
+    default: {}
   warm_start_from:
     type: object
     description: >-
