@@ -11,7 +11,7 @@ Baseline (:mod:`acc.baseline`)
     :func:`strain_node_range`, :func:`strain_nodes`, :func:`dominant_shape`
 One-way voltage, paper Eq. 6 (:mod:`acc.voltage`)
     :func:`voltage`, :func:`voltages`, :func:`one_way_voltage`
-Limit cycle (:mod:`acc.steady`)
+Limit cycle (re-exported from :mod:`peh_signals`)
     :func:`steady_peak`, :func:`mean_power`, :func:`steady_metrics`, :func:`lco_period`,
     :class:`NotLimitCycleError`
 Exact optimum (:mod:`acc.optimum`)
@@ -38,7 +38,7 @@ from .optimum import ExactOptimum, exact_optimum, optimal_resistance
 from .params import CircuitConstants
 from .rank import RankedRange, Ranking, rank_study
 from .record import PsiRecord, RecordError, load_record
-from .steady import (
+from peh_signals import (
     NotLimitCycleError,
     SteadyMetrics,
     lco_period,

@@ -17,7 +17,7 @@ from ._checks import as_field, as_positive, as_range, as_stations, as_times, is_
 from .criterion import _offset_for_length
 from .params import CircuitConstants
 from .stations import rows_at
-from .steady import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
+from peh_signals import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
 from .voltage import (
     DEFAULT_MAX_BYTES,
     check_circuit,
@@ -196,7 +196,7 @@ def exact_optimum(
     period : float, s, optional
         LCO period; detected from the whole field when not given.
     rtol, min_periods
-        Limit-cycle test, see :func:`acc.steady.steady_metrics`.
+        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
     max_bytes : int
         Memory bound of one block of pairs.
 
@@ -287,7 +287,7 @@ def optimal_resistance(
     grid : int
         Number of grid values (>= 5).
     period, rtol, min_periods
-        Limit-cycle test, see :func:`acc.steady.steady_metrics`.
+        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
 
     Returns
     -------

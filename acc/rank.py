@@ -30,7 +30,7 @@ from .baseline import strain_node_range
 from .criterion import algorithm1, algorithm2, averaged_curvatures, free_optimum
 from .optimum import ExactOptimum, exact_optimum
 from .params import CircuitConstants
-from .steady import NotLimitCycleError, lco_period, steady_metrics
+from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 from .voltage import voltages
 
 __all__ = [
@@ -302,7 +302,7 @@ def rank_study(
     min_length : float, m
         Shortest electrode of the ``free`` study.
     rtol, min_periods
-        Limit-cycle test, see :func:`acc.steady.steady_metrics`.
+        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
 
     Raises
     ------

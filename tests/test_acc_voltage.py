@@ -187,7 +187,7 @@ def test_a_record_started_mid_cycle_gives_the_limit_cycle_voltage(length):
     at phi(t0) = 0 the circuit (tau = R C_p = 2.3 s and 7.7 s against a 41 ms period)
     carries a free decay through every steady period; without it the peak is the
     harmonic solution's theta R w A / sqrt(1 + (w R C_p)^2)."""
-    from acc.steady import steady_metrics
+    from peh_signals import steady_metrics
 
     f, A, phase = 24.2, 0.3, 1.1  # Hz, rad, rad: dpsi(t0) = A sin(1.1), near its peak
     w, C_p = 2 * np.pi * f, C * length

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from acc.steady import NotLimitCycleError, steady_metrics
+from peh_signals import NotLimitCycleError, steady_metrics
 
 if TYPE_CHECKING:
     from ..model import BeamModel

@@ -179,7 +179,7 @@ def warm_voltage(model: BeamModel, warm) -> float:
     that starting the circuit anywhere leaves: the source's own record may begin
     mid-cycle, a warm start itself). Starting uncharged instead leaves an offset that
     decays only with R C_p (seconds here, against periods of tens of ms)."""
-    from acc.steady import lco_period
+    from peh_signals import lco_period
     from acc.voltage import one_way_voltage
 
     el = model.electrode

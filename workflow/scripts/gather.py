@@ -12,7 +12,7 @@ import numpy as np
 
 from acc import CircuitConstants, load_record
 from acc.optimum import optimal_resistance
-from acc.steady import NotLimitCycleError, lco_period, steady_metrics
+from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 from acc.voltage import voltages
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import as_positive, as_rows, is_uniform
+from .checks import as_positive, as_rows, is_uniform
 
 __all__ = [
     "NotLimitCycleError",
