@@ -64,6 +64,15 @@ def _parser() -> argparse.ArgumentParser:
         "Not part of the scene: a run resumes on any N",
     )
     fsi.add_argument(
+        "--progress-interval",
+        type=float,
+        default=30.0,
+        metavar="S",
+        help="with --quiet: a progress line (t against its cap, tip amplitude, periods "
+        "settled, steps a second, unconverged steps, time to the cap) every S seconds of "
+        "wall time (default 30)",
+    )
+    fsi.add_argument(
         "--warm-start",
         metavar="RUN_DIR",
         default=None,
@@ -75,6 +84,15 @@ def _parser() -> argparse.ArgumentParser:
         "the one-way circuit over RUN_DIR's motion has it. Ignored when DIR already "
         "holds this run (it resumes)",
     )
+    status = sub.add_parser(
+        "status",
+        help="one line per run of a study: running, settled, no flutter, failed; t; "
+        "periods; time left",
+        description="The state of every coupled run under a study folder (e.g. results/flag): "
+        "read from each run's progress.json, summary.json, stopped.json and unsettled.json. "
+        "A run is 'running' while the process that writes its progress.json is alive.",
+    )
+    status.add_argument("study", help="a study folder (results/<name>) or one run folder")
     modes = sub.add_parser(
         "modes",
         help="print natural frequencies about the undeformed state as JSON",
@@ -86,8 +104,50 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _unsettled_message(summary: dict, scene) -> tuple[str, int]:
+    """What a run with time.settle that did not end on its limit cycle tells its user, and
+    its exit status: 0 for no flutter (an answer), 3 for a run to be continued."""
+    out = summary.get("outcome") or {}
+    kind, reason = out.get("kind"), out.get("reason", "")
+    if summary["stopped"] == "no flutter" or kind == "decaying":
+        rate = out.get("rate_per_s")
+        how = f" at {rate:.3g} 1/s" if rate is not None else ""
+        return (
+            f"no flutter at this condition: the tip motion decays{how} ({reason}); "
+            "the harvested voltage is zero",
+            0,
+        )
+    cap = summary["stopped"]
+    t = summary["end_time"]
+    setting = {
+        "time.span": f"time.span = {scene.time.span:g} s",
+        "time.end": f"time.end = {scene.time.end:g} s",
+    }.get(cap, cap)
+    remedy = {
+        "growing": f"still growing: raise {cap} and run the same command again (it resumes)",
+        "irregular": f"the motion beats (a start pulse dying out, or a change of flutter "
+        f"branch after a warm start): raise {cap} and run the same command again (it "
+        "resumes), or start from rest instead of from a neighbour's limit cycle",
+        "too short": f"too few periods to judge: raise {cap} and run the same command again",
+    }.get(kind, f"raise {cap} and run the same command again (it resumes)")
+    return (
+        f"no limit cycle when {setting} ended the run at t = {t:g} s ({reason}); {remedy}. "
+        "History kept in unsettled.npz / unsettled.png",
+        3,
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    if args.command == "status":
+        from .coupling.status import study_status
+
+        try:
+            print(study_status(args.study))
+        except FileNotFoundError as exc:
+            print(f"status: {exc}", file=sys.stderr)
+            return 1
+        return 0
     scene = load_scene_or_exit(args.scene, args.set)
     try:
         if args.command == "modes":
@@ -113,20 +173,17 @@ def main(argv: list[str] | None = None) -> int:
                     warm_start=args.warm_start,
                     restart_changed=args.restart_changed,
                     processes=args.processes,
+                    progress_interval=args.progress_interval,
                 )
             except RunStopped as exc:  # which step, the cause, the remedy
                 print(f"{args.scene}: {exc}", file=sys.stderr)
                 return 1
             print(json.dumps(summary["coupling"]))
-            if scene.time.settle is not None and summary["stopped"] != "limit cycle":
-                lco = summary["lco"]
-                why = lco.get("reason", "") if not lco["reached"] else "not steady in the voltage"
-                msg = (
-                    f"{args.scene}: no limit cycle by time.end = {scene.time.end:g} s ({why}); "
-                    "raise time.end and run the same command again: it resumes"
-                )
-                print(msg, file=sys.stderr)
-                return 0 if args.allow_unsettled else 3
+            if scene.time.settle is None or summary["stopped"] == "limit cycle":
+                return 0
+            message, code = _unsettled_message(summary, scene)
+            print(f"{args.scene}: {message}", file=sys.stderr)
+            return 0 if code == 0 or args.allow_unsettled else code
             return 0
         from .run import run_scene, save_result
 
@@ -137,7 +194,6 @@ def main(argv: list[str] | None = None) -> int:
     except (NewtonError, ValueError) as exc:
         print(f"{args.scene}: {exc}", file=sys.stderr)
         return 1
-
 
 
 if __name__ == "__main__":

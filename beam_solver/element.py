@@ -27,6 +27,7 @@ from .section import SectionProperties
 
 __all__ = ["ElementSet", "Strains", "strains", "internal_forces", "tangent", "linear_stiffness"]
 
+
 @dataclass(frozen=True)
 class ElementSet:
     """Reference geometry of a straight mesh: node positions and element lengths."""

@@ -36,9 +36,11 @@ def _coupled(
     h = model.length / (model.n_nodes - 1)
     m_a = RATIO * model.section.rhoA * h * np.ones(iface.n)
     m_a[[0, -1]] *= 0.5  # tributary lengths at the ends
-    fluid = AddedMassFluid(
-        iface.rest, model.normal, m_a, dt, steps, motion_tol=1e-3 * accelerator.tol
-    )
+    # the stand-in ends a step only once the driver holds the interface exactly still,
+    # as pimpleFoam does with cellDisplacement in residualControl: the coupling decides
+    # when a step is done (a tolerance on the motion's change instead ended steps while
+    # the quasi-Newton update was tiny but the residual still above the coupling's)
+    fluid = AddedMassFluid(iface.rest, model.normal, m_a, dt, steps, motion_tol=0.0)
     beam = DynamicBeam(model, 0.8, 1e-10, 30)
     zero = np.zeros(model.n_dofs)
     loads = SceneLoads(model, sc)

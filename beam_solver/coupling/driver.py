@@ -99,6 +99,10 @@ class _Step:
     exchange_start: float = 0.0
 
 
+#: unconverged steps warned about one by one; the rest are summed up (count, worst)
+_WARN_FIRST = 3
+
+
 class CouplingDriver:
     """Runs the coupled time loop until the fluid side ends.
 
@@ -238,7 +242,10 @@ class CouplingDriver:
             )
             if self.on_max_iterations == "error":
                 raise CouplingError(msg)
-            warnings.warn(msg, stacklevel=2)
+            if self.unconverged_steps <= _WARN_FIRST:
+                if self.unconverged_steps == _WARN_FIRST:
+                    msg += " Further unconverged steps are counted, not listed (summary.json)."
+                warnings.warn(msg, stacklevel=2)
         wall = time.perf_counter() - st.wall_start
         if self._timings is not None:
             fluid_s = self._timings.fluid - st.fluid_start
@@ -270,12 +277,21 @@ class CouplingDriver:
         self.records = [StepRecord(**r) for r in records]
         self.unconverged_steps = unconverged_steps
 
+    def worst_unconverged(self) -> dict | None:
+        """The unconverged step with the largest interface residual: {residual, t_s}."""
+        bad = [r for r in self.records if not r.converged]
+        if not bad:
+            return None
+        worst = max(bad, key=lambda r: r.residual)
+        return {"residual": float(worst.residual), "t_s": float(worst.time)}
+
     def summary(self) -> dict:
         rec = self.records
         iters = np.array([r.iterations for r in rec]) if rec else np.zeros(0)
         out = {
             "steps": len(rec),
             "unconverged_steps": self.unconverged_steps,
+            "worst_unconverged": self.worst_unconverged(),
             "iterations_mean": float(iters.mean()) if iters.size else 0.0,
             "iterations_max": int(iters.max()) if iters.size else 0,
             "outer_correctors_mean": float(np.mean([r.correctors for r in rec])) if rec else 0.0,

@@ -7,13 +7,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from peh_signals import NotLimitCycleError, steady_metrics
+from peh_signals import NotLimitCycleError, classify_motion, period_amplitudes, steady_metrics
 
 if TYPE_CHECKING:
     from ..model import BeamModel
     from ..record import Recorder
 
-__all__ = ["lco_summary", "Settled", "on_limit_cycle"]
+__all__ = ["lco_summary", "Settled", "on_limit_cycle", "settle_state", "tip_motion", "NO_FLUTTER"]
+
+#: how a run that ends on its own (time.settle) ended without a limit cycle
+NO_FLUTTER = "no flutter"
 
 
 def lco_summary(t: np.ndarray, tip: np.ndarray, voltage: np.ndarray | None = None) -> dict:
@@ -48,7 +51,37 @@ def lco_summary(t: np.ndarray, tip: np.ndarray, voltage: np.ndarray | None = Non
 
 
 class Settled(Exception):
-    """The run reached its limit cycle (time.settle): end it here."""
+    """The run reached its limit cycle, or its motion died away (time.settle): end it
+    here. ``args[0]`` says which: "limit cycle" or "no flutter"."""
+
+
+def tip_motion(recorder: Recorder, model: BeamModel, since: float = 0.0):
+    """(t, transverse tip displacement) of the recorded samples from ``since``."""
+    n = recorder.n
+    t = recorder.t[:n]
+    keep = t >= since
+    return t[keep], recorder.d[:n, -3:-1][keep] @ model.normal
+
+
+def settle_state(recorder: Recorder, model: BeamModel, settle, since: float) -> str | None:
+    """ "limit cycle" once the tip motion and the voltage hold ``settle.periods`` steady
+    periods; "no flutter" once the tip's amplitude has fallen by more than ``settle.rtol``
+    in each of the last ``settle.periods`` periods and is below half the largest it had
+    since ``since`` (a decay after the start pulse, not a dip on the way up); else None."""
+    if on_limit_cycle(recorder, model, settle, since):
+        return "limit cycle"
+    t, tip = tip_motion(recorder, model, since)
+    if t.size < 16:
+        return None
+    out = classify_motion(t, tip, rtol=settle.rtol, min_periods=settle.periods)
+    if out.kind != "decaying":
+        return None
+    if out.change_per_period is None:  # died out
+        return NO_FLUTTER
+    _, _, amp = period_amplitudes(t, tip)
+    if out.change_per_period < -settle.rtol and out.amplitude < 0.5 * float(amp.max()):
+        return NO_FLUTTER
+    return None
 
 
 def on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -> bool:

@@ -22,6 +22,7 @@ import numpy as np
 from tqdm import tqdm
 
 from peh_scene import Scene, stored_scene
+from peh_signals import classify_motion
 
 from ..dynamics import DynamicBeam, NewtonError
 from ..initial import initial_displacement
@@ -31,8 +32,10 @@ from ..output import write_json, write_npz, write_text
 from ..record import Recorder
 from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver, CouplingError
+from .history import UNSETTLED, write_unsettled
 from .interface import InterfaceMap
-from .lco import Settled, lco_summary, on_limit_cycle
+from .lco import NO_FLUTTER, Settled, lco_summary, settle_state, tip_motion
+from .progress import PROGRESS, RunProgress
 from .restart import (
     CHECKPOINTS,
     CheckpointWriter,
@@ -157,12 +160,13 @@ def _remedy(exc: Exception, scene: Scene) -> str:
     return "the beam's Newton iteration failed: a smaller fluid.dt, or more newton.max_iterations"
 
 
-def _end_time(scene: Scene, start: float) -> float:
-    """Where the run ends at the latest: time.end, or sooner by time.span from ``start``
-    (0, or the warm start's time; the recorder's first sample, also when resumed)."""
-    if scene.time.span is None:
-        return scene.time.end
-    return min(scene.time.end, start + scene.time.span)
+def _end_time(scene: Scene, start: float) -> tuple[float, str]:
+    """Where the run ends at the latest, and the setting that puts it there: time.end, or
+    sooner time.span from ``start`` (0, or the warm start's time; the recorder's first
+    sample, also when resumed)."""
+    if scene.time.span is None or scene.time.end <= start + scene.time.span:
+        return scene.time.end, "time.end"
+    return start + scene.time.span, "time.span"
 
 
 def run_fsi(
@@ -174,6 +178,7 @@ def run_fsi(
     warm_start: str | Path | None = None,
     restart_changed: bool = False,
     processes: int = 1,
+    progress_interval: float = 30.0,
 ) -> dict:
     """Run the coupled scene into ``out_dir``; returns the summary.
 
@@ -186,7 +191,9 @@ def run_fsi(
     limit cycle. With ``time.settle`` the run ends once on its limit
     cycle (counted from the start or the warm start). ``processes`` > 1 runs pimpleFoam
     under mpirun on that many ranks. ``restart_changed`` starts again
-    when ``out_dir`` holds a run of another scene (by default that is an error).
+    when ``out_dir`` holds a run of another scene (by default that is an error). Without
+    ``progress`` (no bar) a progress line goes to stdout every ``progress_interval``
+    seconds; ``progress.json`` holds the same either way.
     """
     from openfoam_cases import FluidFailed, FluidRun
 
@@ -245,7 +252,7 @@ def run_fsi(
     # progress in simulated seconds: with an adaptive fluid step the step count is unknown
     first = beam.checkpoint()  # the start, or the state resumed from
     done = first.step
-    end_time = _end_time(scene, float(recorder.t[0]))
+    end_time, cap = _end_time(scene, float(recorder.t[0]))
     bar = tqdm(
         total=end_time,
         initial=first.t,
@@ -261,14 +268,25 @@ def run_fsi(
     settle = scene.time.settle
     # a warm start's limit cycle is counted from where it started
     since = max(settle.after, float(recorder.t[0])) if settle is not None else 0.0
+    # without the bar (a workflow job's log) a line at a steady interval says how it goes
+    shown = RunProgress(
+        out_dir, end_time, cap, settle, since,
+        emit=None if progress else (lambda line: print(line, flush=True)),
+        interval=progress_interval,
+    )  # fmt: skip
+    for stale in (PROGRESS, f"{UNSETTLED}.json", f"{UNSETTLED}.npz", f"{UNSETTLED}.png"):
+        (out_dir / stale).unlink(missing_ok=True)
 
     def on_commit(st):
         if st.step % every == 0:
             recorder.add(st.t, st.d, st.phi)
         if writer.maybe_write(st, accelerator, recorder, driver) is not None:
             prune_checkpoints(out_dir, keep=2)
-            if settle is not None and on_limit_cycle(recorder, model, settle, since):
-                raise Settled
+            if settle is not None:
+                ended = settle_state(recorder, model, settle, since)
+                if ended is not None:
+                    raise Settled(ended)
+        shown.maybe_report(st, recorder, model, driver)
         bar.update(st.t - bar.n)
         bar.set_postfix_str(f"step {st.step}", refresh=False)
         if stop_after is not None and st.step >= done + stop_after:
@@ -296,15 +314,16 @@ def run_fsi(
         driver.restore(checkpoint.records, checkpoint.unconverged_steps)
     if warm is not None:  # the starting point is this run's first restart point
         writer.write(beam.checkpoint(), accelerator, recorder, driver)
-    settled = False
+    ended = None
     (out_dir / STOPPED).unlink(missing_ok=True)  # an earlier attempt's failure
     try:
         fluid.start()
         driver.run()
-    except Settled:
-        settled = True
+    except Settled as why:
+        ended = why.args[0]
         if say:
-            say(f"on its limit cycle at t = {beam.checkpoint().t:.4g} s: stopping")
+            what = "on its limit cycle" if ended == "limit cycle" else "its motion died away"
+            say(f"{what} at t = {beam.checkpoint().t:.4g} s: stopping")
     except (FluidFailed, CouplingError, NewtonError) as exc:
         last = beam.checkpoint()
         tip_rotation = float(np.max(np.abs(recorder.d[: recorder.n, -1])))
@@ -353,7 +372,8 @@ def run_fsi(
             else None
         ),
         "end_time": float(recorder.t[recorder.n - 1]),
-        "stopped": "limit cycle" if settled else "end time",
+        # "limit cycle" or "no flutter" (time.settle), else the cap that ended it
+        "stopped": ended or cap,
         "coupling": driver.summary(),
         "fluid_timings": fluid.timings.as_dict(),
         "cells": case.manifest.cells,
@@ -369,5 +389,23 @@ def run_fsi(
     ) * model.normal[1]
     summary["tip_max_abs_m"] = float(np.max(np.abs(tip)))
     summary["lco"] = lco_summary(result.t, tip, result.voltage)
+    t_since, tip_since = tip_motion(recorder, model, since)
+    rtol = settle.rtol if settle is not None else 0.02
+    periods = settle.periods if settle is not None else 4
+    summary["outcome"] = classify_motion(
+        t_since, tip_since, rtol=rtol, min_periods=periods
+    ).as_dict()
+    if ended == NO_FLUTTER:
+        summary["outcome"]["kind"] = "decaying"
+    if settle is not None and ended is None:
+        # not settled by its cap: a record the workflow does not delete with the outputs
+        write_unsettled(
+            out_dir, result.t, tip, result.voltage,
+            {"cap": cap, "end_s": end_time, "outcome": summary["outcome"],
+             "reason": f"not settled by {cap} ({end_time:g} s): {summary['outcome']['reason']}"},
+        )  # fmt: skip
+    final = shown.report(beam.checkpoint(), recorder, model, driver, status=summary["stopped"])
+    if not progress:
+        print(f"ended: {summary['stopped']} | " + RunProgress.line(final), flush=True)
     write_json(out_dir / "summary.json", summary)
     return summary

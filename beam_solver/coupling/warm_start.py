@@ -179,8 +179,8 @@ def warm_voltage(model: BeamModel, warm) -> float:
     that starting the circuit anywhere leaves: the source's own record may begin
     mid-cycle, a warm start itself). Starting uncharged instead leaves an offset that
     decays only with R C_p (seconds here, against periods of tens of ms)."""
-    from peh_signals import lco_period
     from acc.voltage import one_way_voltage
+    from peh_signals import lco_period
 
     el = model.electrode
     if el is None:

@@ -1,0 +1,80 @@
+"""The three ends of a coupled run with time.settle, on the smoke scene's tiny case: a
+motion that dies away is an answer (no flutter, exit 0), a run its cap ends first names
+that cap and keeps its history (exit 3); the progress line and ``status`` say the same."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENE = ROOT / "config/scenes/smoke_fsi.yaml"
+
+pytestmark = [
+    pytest.mark.openfoam,
+    pytest.mark.skipif(shutil.which("pimpleFoam") is None, reason="pimpleFoam not on PATH"),
+]
+
+
+def _fsi(out, *sets):
+    args = [sys.executable, "-m", "beam_solver", "fsi", str(SCENE), "--out", str(out),
+            "--quiet", "--progress-interval", "1"]  # fmt: skip
+    for s in sets:
+        args += ["--set", s]
+    return subprocess.run(args, cwd=ROOT, capture_output=True, text=True, timeout=600)
+
+
+def _status(folder):
+    run = subprocess.run([sys.executable, "-m", "beam_solver", "status", str(folder)],
+                         cwd=ROOT, capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    return run.stdout
+
+
+def test_a_motion_that_dies_away_is_no_flutter(tmp_path):
+    """No base excitation, a short pulse, a damped flag in a slow flow: the run ends once
+    the decay is clear, well before its cap, and says so."""
+    run = _fsi(tmp_path / "nf", "loads.base_acceleration=null",
+               "loads.pulse={force: 0.05, start: 0.0, duration: 0.1}", "time.end=4")  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert "no flutter at this condition" in run.stderr
+    summary = json.loads((tmp_path / "nf/summary.json").read_text())
+    assert summary["stopped"] == "no flutter"
+    assert summary["end_time"] < 3.0  # ended on the decay, not at time.end
+    assert summary["outcome"]["kind"] == "decaying"
+    assert "ended: no flutter" in run.stdout
+    assert "no flutter" in _status(tmp_path / "nf")
+
+
+def test_a_run_its_span_ends_names_the_span_and_keeps_its_history(tmp_path):
+    run = _fsi(tmp_path / "cap", "time.span=0.8")
+    assert run.returncode == 3, run.stderr
+    assert "when time.span = 0.8 s ended the run" in run.stderr
+    assert "raise time.span" in run.stderr and "time.end" not in run.stderr
+    record = json.loads((tmp_path / "cap/unsettled.json").read_text())
+    assert record["cap"] == "time.span"
+    assert (tmp_path / "cap/unsettled.png").stat().st_size > 1000
+    # the progress lines: simulated time against the cap, the motion, steps a second
+    lines = [ln for ln in run.stdout.splitlines() if ln.startswith("t = ")]
+    assert lines and "(time.span)" in lines[0] and "steps/s" in lines[0]
+    assert "not settled" in _status(tmp_path / "cap")
+
+
+def test_status_reads_each_runs_state(tmp_path):
+    """Folders as a study leaves them: one failed, one waiting, one interrupted."""
+    study = tmp_path / "study"
+    (study / "a/fsi").mkdir(parents=True)
+    (study / "a/fsi/stopped.json").write_text(json.dumps({"cause": "SIGFPE", "remedy": "dt"}))
+    (study / "b/fsi").mkdir(parents=True)
+    (study / "c/fsi").mkdir(parents=True)
+    (study / "c/fsi/progress.json").write_text(json.dumps(
+        {"status": "running", "pid": 2**22 + 12345, "t_s": 0.2, "end_s": 0.8,
+         "settled_periods": 1, "settle_periods": 4, "tip_amplitude_m": 0.05}))  # fmt: skip
+    out = _status(study).splitlines()
+    assert out[0].split()[:2] == ["a", "failed"] and "SIGFPE" in out[0]
+    assert out[1].split()[:2] == ["b", "waiting"]
+    assert out[2].split()[:2] == ["c", "interrupted"] and "t = 0.200/0.8 s" in out[2]
+    assert out[-1] == "1 failed, 1 interrupted, 1 waiting"
