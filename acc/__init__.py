@@ -23,6 +23,15 @@ Euler-Bernoulli cantilever modes: :mod:`acc.modes`
 
 __version__ = "0.1.0"
 
+from peh_signals import (
+    NotLimitCycleError,
+    SteadyMetrics,
+    lco_period,
+    mean_power,
+    steady_metrics,
+    steady_peak,
+)
+
 from . import modes
 from .baseline import dominant_shape, strain_node_range, strain_nodes
 from .criterion import (
@@ -38,14 +47,6 @@ from .optimum import ExactOptimum, exact_optimum, optimal_resistance
 from .params import CircuitConstants
 from .rank import RankedRange, Ranking, rank_study
 from .record import PsiRecord, RecordError, load_record
-from peh_signals import (
-    NotLimitCycleError,
-    SteadyMetrics,
-    lco_period,
-    mean_power,
-    steady_metrics,
-    steady_peak,
-)
 from .voltage import one_way_voltage, voltage, voltages
 
 __all__ = [

@@ -13,11 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from peh_signals import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
+
 from ._checks import as_field, as_positive, as_range, as_stations, as_times, is_uniform
 from .criterion import _offset_for_length
 from .params import CircuitConstants
 from .stations import rows_at
-from peh_signals import NotLimitCycleError, lco_period, metrics_rows, steady_metrics
 from .voltage import (
     DEFAULT_MAX_BYTES,
     check_circuit,

@@ -25,12 +25,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from peh_signals import NotLimitCycleError, lco_period, steady_metrics
+
 from ._checks import as_field, as_stations, as_times
 from .baseline import strain_node_range
 from .criterion import algorithm1, algorithm2, averaged_curvatures, free_optimum
 from .optimum import ExactOptimum, exact_optimum
 from .params import CircuitConstants
-from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 from .voltage import voltages
 
 __all__ = [

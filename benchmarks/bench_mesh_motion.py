@@ -170,8 +170,9 @@ def mesh_at(case: Path, t: str) -> dict:
         "wrongly_oriented_faces": oriented,
         "min_volume": float(rep.min_volume),
         "checkmesh_ok": bool(rep.ok),
-        "mesh_valid": bool(oriented == 0 and rep.max_non_orthogonality < 80.0
-                           and rep.min_volume > 0),  # fmt: skip
+        "mesh_valid": bool(
+            oriented == 0 and rep.max_non_orthogonality < 80.0 and rep.min_volume > 0
+        ),  # fmt: skip
     }
 
 

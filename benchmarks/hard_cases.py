@@ -106,11 +106,17 @@ def main(argv=None):
     ap.add_argument("--runs", type=Path, nargs="*", default=[],
                     help="coupled run folders (python -m beam_solver fsi ... --out DIR) to "
                     "add as rows, their written times checked with checkMesh")  # fmt: skip
-    ap.add_argument("--runs-only", action="store_true",
-                    help="only the --runs rows (the stand-in cases take about 5 minutes)")
+    ap.add_argument(
+        "--runs-only",
+        action="store_true",
+        help="only the --runs rows (the stand-in cases take about 5 minutes)",
+    )
     args = ap.parse_args(argv)
-    rows = [] if args.runs_only else (
-        added_mass_rows() + circuit_rows() + [long_run_row(args.periods)])
+    rows = (
+        []
+        if args.runs_only
+        else (added_mass_rows() + circuit_rows() + [long_run_row(args.periods)])
+    )
     rows += [coupled_row(d) for d in args.runs]
     write_rows(args.out, rows)
     for r in rows:

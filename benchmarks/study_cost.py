@@ -108,8 +108,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("study_dir", type=Path, help="results/<name>")
     ap.add_argument("--out", required=True, help="output path without extension")
-    ap.add_argument("--mesh", action="store_true",
-                    help="also checkMesh every written fluid time (worst quality per condition)")
+    ap.add_argument(
+        "--mesh",
+        action="store_true",
+        help="also checkMesh every written fluid time (worst quality per condition)",
+    )
     args = ap.parse_args(argv)
     rows = [r for c in sorted(args.study_dir.iterdir()) if c.is_dir()
             for r in [condition_row(c, args.mesh)] if r is not None]  # fmt: skip

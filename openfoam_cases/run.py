@@ -120,8 +120,6 @@ class Timings:
         }
 
 
-
-
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child
     """Child side of Popen: get SIGTERM when the Python process dies (Linux prctl)."""
     try:

@@ -112,12 +112,14 @@ def classify_motion(t, y, *, rtol: float = 0.02, min_periods: int = 4) -> Outcom
     rate = float(np.polyfit(mid, np.log(np.maximum(last, np.finfo(float).tiny)), 1)[0])
     change = float(np.mean(ratio) - 1.0)
     args = (rate, change, float(amp[-1]), period, int(amp.size))
+    trend = (
+        f"amplitude {100 * change:+.1f} % a period (rate {rate:.3g} 1/s) over the last "
+        f"{min_periods} periods"
+    )
     if np.all(ratio < 1.0):
-        return Outcome(DECAYING, *args, f"decaying: amplitude {100 * change:+.1f} % a "
-                       f"period (rate {rate:.3g} 1/s) over the last {min_periods} periods")  # fmt: skip
+        return Outcome(DECAYING, *args, f"decaying: {trend}")
     if np.all(ratio > 1.0):
-        return Outcome(GROWING, *args, f"growing: amplitude {100 * change:+.1f} % a "
-                       f"period (rate {rate:.3g} 1/s) over the last {min_periods} periods")  # fmt: skip
+        return Outcome(GROWING, *args, f"growing: {trend}")
     spread = float(np.ptp(ratio))
     return Outcome(
         IRREGULAR, *args,

@@ -12,9 +12,7 @@ CANTILEVER_LAMBDA = np.array([1.8751, 4.6941, 7.8548, 10.9955, 14.1372])
 
 def cantilever_lambda(n: int) -> np.ndarray:
     guess = (np.arange(1, n + 1) - 0.5) * np.pi
-    return np.array(
-        [brentq(lambda x: 1 + np.cos(x) * np.cosh(x), g - 1.0, g + 1.0) for g in guess]
-    )
+    return np.array([brentq(lambda x: 1 + np.cos(x) * np.cosh(x), g - 1.0, g + 1.0) for g in guess])
 
 
 def cantilever_modes(L: float, m: float, n: int):

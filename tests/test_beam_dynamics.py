@@ -67,7 +67,6 @@ def test_large_amplitude_free_vibration_with_another_shear_factor(scene):
     assert dyn.stats.step_cuts >= 1  # the cut was needed, and it carried the run through
 
 
-
 def _first_mode(model, iterations=30):
     """Mode 1 of K0 d = w^2 M d on the free DOFs by inverse iteration.
 

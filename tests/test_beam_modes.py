@@ -48,7 +48,9 @@ def test_modes_cli_prints_json(tmp_path):
     path.write_text("beam: {elements: 40}\n")
     out = subprocess.run(
         [sys.executable, "-m", "beam_solver", "modes", str(path), "--n", "3"],
-        capture_output=True, text=True, check=True,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     freqs = json.loads(out.stdout)["frequencies_hz"]
     assert len(freqs) == 3 and freqs[0] == pytest.approx(0.896, rel=2e-3)

@@ -18,9 +18,7 @@ from beam_solver.loads import SceneLoads
 RATIO = 5.0  # added mass / beam mass, as for the paper's flag (rho_f L / rhoA)
 
 
-def _coupled(
-    scene, accelerator, steps_per_period=40, periods=3, on_max="error", predictor="beam"
-):
+def _coupled(scene, accelerator, steps_per_period=40, periods=3, on_max="error", predictor="beam"):
     sc = scene(
         beam={"elements": 20},
         loads={"pulse": {"force": 1e-3, "start": 0.0, "duration": 0.2}},

@@ -192,7 +192,7 @@ def test_log_health_tells_a_folded_mesh_from_other_fatal_errors(tmp_path):
         "negative cell volume. Error in mesh motion before topological change.\n"
     )
     assert scan(step + folded)[0] == "diverged"
-    other = "--> FOAM FATAL ERROR:\ncannot find file \"0/U\"\n"
+    other = '--> FOAM FATAL ERROR:\ncannot find file "0/U"\n'
     assert scan(step + other)[0] == "fatal"
     assert scan("Courant Number mean: 3 max: 75\n")[0] == "diverged"
 

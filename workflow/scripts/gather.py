@@ -12,8 +12,8 @@ import numpy as np
 
 from acc import CircuitConstants, load_record
 from acc.optimum import optimal_resistance
-from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 from acc.voltage import voltages
+from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 
 
 def _row(kind, table):
