@@ -239,11 +239,54 @@ def _choice(
     }
 
 
+#: a record's outcome when its flag did not flutter (beam_solver writes it)
+NO_FLUTTER = "no flutter"
+
+
+def _no_flutter(args, opt: RankOptions, record: PsiRecord) -> int:
+    """A flag that did not flutter harvests nothing: no range is chosen, each is worth
+    0 V. The choice says so; the table has its header only; the figure a line of text."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    s = opt.study
+    fig, ax = plt.subplots(figsize=(6, 1.5))
+    ax.axis("off")
+    ax.text(0.5, 0.5, f"{s} study: no flutter at this condition (no range harvests)",
+            ha="center", va="center")  # fmt: skip
+    choice = {
+        "study": s,
+        "no_flutter": True,
+        "chosen": None,
+        "best_by_voltage": None,
+        "best_by_power": None,
+        "acc_over_best_voltage": None,
+        "acc_over_best_power": None,
+        "period_s": None,
+        "input": {"path": record.path, "samples": int(record.t.size)},
+        "notes": ["the run's motion died away (no flutter): every range harvests 0 V"],
+    }
+    paths = write_files(
+        args.out,
+        {
+            f"ranking_{s}.csv": csv_bytes(COLUMNS, []),
+            f"choice_{s}.json": json_bytes(choice),
+            f"ranking_{s}.{args.figure_format}": figure_bytes(fig, fmt=args.figure_format),
+        },
+    )
+    print(f"{s}: no flutter at this condition; wrote " + ", ".join(str(p) for p in paths))
+    return 0
+
+
 def _rank(args, opt: RankOptions) -> int:
     from .figure import ranking_figure  # matplotlib only when a figure is drawn
 
     start = time.perf_counter()
     record = load_record(args.npz, opt.clamp_x)
+    if record.outcome == NO_FLUTTER:
+        return _no_flutter(args, opt, record)
     constants, sources = _constants(record, opt)
     ranking = rank_study(
         opt.study,

@@ -45,6 +45,8 @@ class PsiRecord:
         Circuit constants stored in the file (None when absent).
     voltage : (nt,) array or None, V
         The solver's own voltage, when it had a circuit.
+    outcome : str or None
+        ``"no flutter"`` when the run that wrote it ended on a decaying motion.
     keys : tuple of str
         All keys of the file.
     """
@@ -59,6 +61,7 @@ class PsiRecord:
     R: float | None = None
     voltage: np.ndarray | None = None
     keys: tuple[str, ...] = field(default_factory=tuple)
+    outcome: str | None = None
 
 
 def _fail(path, msg: str):
@@ -192,4 +195,5 @@ def load_record(path, clamp_x: float | None = None) -> PsiRecord:
         R=_scalar(path, data, "resistance", positive=True),
         voltage=voltage,
         keys=tuple(sorted(data)),
+        outcome=str(data["outcome"]) if "outcome" in data else None,
     )

@@ -78,3 +78,21 @@ def test_status_reads_each_runs_state(tmp_path):
     assert out[1].split()[:2] == ["b", "waiting"]
     assert out[2].split()[:2] == ["c", "interrupted"] and "t = 0.200/0.8 s" in out[2]
     assert out[-1] == "1 failed, 1 interrupted, 1 waiting"
+
+
+def test_the_incomplete_report_links_the_history_of_a_run_that_did_not_settle(tmp_path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "report_md", ROOT / "workflow/scripts/report_md.py"
+    )
+    report_md = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(report_md)
+    run = tmp_path / "results/flag/v8p5/fsi"
+    run.mkdir(parents=True)
+    (run / "unsettled.json").write_text(json.dumps({
+        "reason": "not settled by time.span (1.6 s): growing: amplitude +2.0 % a period",
+        "figure": "unsettled.png", "npz": "unsettled.npz"}))  # fmt: skip
+    said = report_md.failure(tmp_path / "logs/flag", tmp_path / "results/flag", "v8p5")
+    assert "time.span" in said
+    assert "(flag/v8p5/fsi/unsettled.png)" in said and "(flag/v8p5/fsi/unsettled.npz)" in said

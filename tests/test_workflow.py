@@ -199,6 +199,56 @@ def test_changing_one_condition_reruns_only_it(tmp_path):
     assert "results/two/b/scene.json" in out and "results/two/a/scene.json" not in out
 
 
+def test_the_same_config_with_its_keys_in_another_order_plans_nothing(tmp_path):
+    """A config written back with its keys sorted or reversed is the same study: each
+    condition's overrides become one mapping in a fixed order before they are params."""
+    cfg = {
+        "results": "results", "name": "two", "scene": str(ROOT / "config/scenes/smoke.yaml"),
+        "accuracy": "default", "accuracy_levels": {"default": {}, "same": {"output.every": 1}},
+        "set": {"output.every": 1, "static.steps": 20},
+        "conditions": {"a": {}, "b": {"loads.base_acceleration.amplitude": 2.0,
+                                      "output.every": 1}},
+        "levels": {"b": "same"},
+        "studies": ["tip"],
+    }  # fmt: skip
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    run = _snakemake("--configfile", str(path), "--cores", "2", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr[-3000:]
+
+    def reversed_keys(d):
+        return {k: reversed_keys(v) if isinstance(v, dict) else v for k, v in reversed(d.items())}
+
+    for text in (
+        yaml.safe_dump(cfg, sort_keys=True),
+        yaml.safe_dump(reversed_keys(cfg), sort_keys=False),
+    ):
+        path.write_text(text)
+        again = _snakemake("-n", "--configfile", str(path), cwd=tmp_path)
+        assert "Nothing to be done" in again.stdout + again.stderr, again.stdout[-2000:]
+
+
+@needs_openfoam
+def test_a_condition_that_does_not_flutter_is_an_answer_in_the_report(tmp_path):
+    """The smoke scene without its base excitation, a short pulse: the run ends on the
+    decay, the ranking chooses no range, the confirmed ranges run nothing, and the
+    report's table says 0 V with the decay, not a failure."""
+    cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
+    cfg["conditions"] = {"still": {"loads.base_acceleration": None, "time.end": 4.0,
+                                   "loads.pulse": {"force": 0.05, "start": 0.0, "duration": 0.1}}}  # fmt: skip
+    cfg["confirm"] = ["still"]
+    cfg["scene"] = str(ROOT / cfg["scene"])
+    path = tmp_path / "still.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    run = _snakemake("--configfile", str(path), "--cores", "2", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr[-3000:]
+    choice = json.loads((tmp_path / "results/smoke/still/acc/tip/choice_tip.json").read_text())
+    assert choice["no_flutter"] and choice["chosen"] is None
+    report = (tmp_path / "results/report.md").read_text()
+    row = next(ln for ln in report.splitlines() if ln.startswith("| still"))
+    assert "no flutter" in row, row
+
+
 @needs_openfoam
 def test_smoke_study_runs_end_to_end_with_a_coupled_fluid_job(tmp_path):
     proc = _snakemake("--configfile", str(ROOT / "config/smoke.yaml"), "--cores", "2", cwd=tmp_path)

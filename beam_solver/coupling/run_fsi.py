@@ -360,7 +360,10 @@ def run_fsi(
     wall = time.perf_counter() - tic
 
     result = recorder.result(scene, model.electrode is not None, {})
-    write_npz(out_dir / "beam.npz", **result.arrays())
+    arrays = result.arrays()
+    if ended == NO_FLUTTER:  # the criterion then ranks nothing: every range harvests 0 V
+        arrays["outcome"] = np.array(NO_FLUTTER)
+    write_npz(out_dir / "beam.npz", **arrays)
     _write_table(out_dir / "coupling.csv", driver.table())
     summary = {
         "analysis": "fsi",

@@ -13,7 +13,8 @@ from peh_scene import SceneError, load_scene  # noqa: E402
 RESULTS = config["results"]
 NAME = config["name"]
 STUDIES = config["studies"]
-CONDITIONS = config["conditions"]
+# sorted: a config written back with its keys in another order is the same study
+CONDITIONS = dict(sorted(config["conditions"].items()))
 STUDY_DIR = f"{RESULTS}/{NAME}"
 COND_DIR = f"{STUDY_DIR}/{{condition}}"
 
@@ -122,6 +123,8 @@ def acc_twin(wildcards):
     ranked = checkpoints.acc_rank.get(condition=wildcards.condition, study=wildcards.study)
     choice = json.loads(Path(ranked.output.choice).read_text())
     acc, best = choice["chosen"], choice["best_by_voltage"]
+    if acc is None or best is None:  # no flutter: no range run (warm_range says 0 V)
+        return []
     if abs(acc["x1_m"] - best["x1_m"]) > 1e-9 or abs(acc["x2_m"] - best["x2_m"]) > 1e-9:
         return []
     return [f"{STUDY_DIR}/{wildcards.condition}/ranges/{wildcards.study}/acc/summary.json"]

@@ -121,7 +121,7 @@ def main(run_dir, out_dir, choice_files=()):
     psi_figure(rec, summary, out_dir / "psi.png")
     snapshots_figure(rec, summary, out_dir / "snapshots.png")
     choices = [json.loads(Path(c).read_text()) for c in choice_files]
-    choices = {c["study"]: c for c in choices}
+    choices = {c["study"]: c for c in choices if c.get("chosen") is not None}  # no flutter: none
     if "theta" in rec:
         voltage_figure(rec, summary, choices, out_dir / "voltage.png")
     else:

@@ -32,6 +32,20 @@ def summary_rows(conditions, study, study_dir):
             table = list(csv.DictReader(f))
         exact = _row("exact-voltage", table)
         lco = s.get("lco", {})
+        if ch.get("no_flutter"):  # every range harvests nothing
+            rate = (s.get("outcome") or {}).get("rate_per_s")
+            out.append(
+                {
+                    "condition": cond,
+                    "frequency_Hz": None,
+                    "tip_amplitude_m": 0.0,
+                    "acc_peak_V": 0.0,
+                    "best_peak_V": 0.0,
+                    "exact_peak_V": 0.0,
+                    "note": "no flutter" + (f" (decay {rate:.3g} 1/s)" if rate else ""),
+                }
+            )
+            continue
         acc_, best = ch["chosen"], ch["best_by_voltage"]
         row = {
             "condition": cond,
@@ -80,7 +94,12 @@ def robust_design(conditions, study_dir, stations=30, loads=LOADS):
     for cond in conditions:
         d = Path(study_dir) / cond
         run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
-        records[cond] = load_record(run / "beam.npz", 0.0)
+        rec = load_record(run / "beam.npz", 0.0)
+        if rec.outcome is None:  # a flag that does not flutter is no condition to serve
+            records[cond] = rec
+    conditions = list(records)
+    if not conditions:
+        return []
     x = next(iter(records.values())).x
     grid = np.linspace(x[0], x[-1], stations)
     i, j = np.triu_indices(stations, k=1)

@@ -41,7 +41,16 @@ def rng(a, b):
 
 
 def failure(logs, study_dir, cond):
-    """Why a condition is missing: its failed job's own words, or where it stopped."""
+    """Why a condition is missing: a run its cap ended before its limit cycle (with links
+    to the history it kept), its failed job's own words, or where it stopped."""
+    unsettled = study_dir / cond / "fsi/unsettled.json"
+    if unsettled.exists():
+        u = json.loads(unsettled.read_text())
+        rel = f"{study_dir.name}/{cond}/fsi"
+        return (
+            f"{u['reason'][:240]}; tip and voltage history: [figure]({rel}/{u['figure']}), "
+            f"[record]({rel}/{u['npz']})"
+        )
     for name in ("fsi.log", "beam.log", "check_scene.log"):
         log = logs / cond / name
         lines = [ln for ln in log.read_text().splitlines() if ln.strip()] if log.exists() else []
@@ -141,18 +150,20 @@ def main():
             ] + (["ACC two-way V", "best two-way V"] if two else [])
             body = []
             for r in rows:
+                g = r.get
+                still = (g("note") or "").startswith("no flutter")
                 line = [
                     r["condition"],
-                    fmt(r["frequency_Hz"], ".2f"),
-                    fmt(r["tip_amplitude_m"], ".3f"),
-                    rng(r["acc_x1_m"], r["acc_x2_m"]),
-                    fmt(r["acc_peak_V"], ".3g"),
-                    rng(r["best_x1_m"], r["best_x2_m"]),
-                    fmt(r["best_peak_V"], ".3g"),
-                    rng(r["exact_x1_m"], r["exact_x2_m"]),
-                    fmt(r["exact_peak_V"], ".3g"),
-                    fmt(r["acc_over_best"], ".3f"),
-                    fmt(r.get("acc_optimal_R_Ohm"), ".3g"),
+                    fmt(g("frequency_Hz"), ".2f"),
+                    fmt(g("tip_amplitude_m"), ".3f"),
+                    g("note") if still else rng(g("acc_x1_m"), g("acc_x2_m")),
+                    fmt(g("acc_peak_V"), ".3g"),
+                    "-" if still else rng(g("best_x1_m"), g("best_x2_m")),
+                    fmt(g("best_peak_V"), ".3g"),
+                    "-" if still else rng(g("exact_x1_m"), g("exact_x2_m")),
+                    fmt(g("exact_peak_V"), ".3g"),
+                    fmt(g("acc_over_best"), ".3f"),
+                    fmt(g("acc_optimal_R_Ohm"), ".3g"),
                 ]
                 if two:
                     line += [

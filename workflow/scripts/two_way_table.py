@@ -2,6 +2,7 @@
 
 import csv
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,22 +13,34 @@ with open(sm.input.table, newline="") as f:
 
 
 def one_way_peak(x1, x2):
-    """Peak of the one-way row with these ends (the ranking evaluates every range)."""
+    """Peak of the one-way row with these ends (the ranking evaluates every range, so a
+    range missing from it is an error, not a blank)."""
     best = min(one_way, key=lambda r: abs(float(r["x1_m"]) - x1) + abs(float(r["x2_m"]) - x2))
-    close = abs(float(best["x1_m"]) - x1) + abs(float(best["x2_m"]) - x2) < 1e-6
-    return float(best["peak_voltage_V"]) if close else float("nan")
+    if abs(float(best["x1_m"]) - x1) + abs(float(best["x2_m"]) - x2) >= 1e-6:
+        sys.exit(f"{sm.input.table}: no one-way row for the range [{x1:.6g}, {x2:.6g}] m")
+    return float(best["peak_voltage_V"])
 
 
 rows = []
 for path in sm.input.ranges:
     s = json.loads(Path(path).read_text())
     r, lco = s["range"], s["lco"]
+    if s.get("no_flutter"):
+        rows.append({"range": r["name"], "x1_m": None, "x2_m": None, "two_way_peak_V": 0.0,
+                     "one_way_peak_V": 0.0, "settled": True, "periods_run": 0.0,
+                     "wall_s": 0.0})  # fmt: skip
+        continue
+    if not lco.get("reached") or "voltage_peak_V" not in lco:
+        sys.exit(
+            f"{path}: the two-way run of range {r['name']} has no steady voltage "
+            f"({lco.get('reason') or lco.get('voltage_reason', 'no limit cycle')})"
+        )
     rows.append(
         {
             "range": r["name"],
             "x1_m": r["x1_m"],
             "x2_m": r["x2_m"],
-            "two_way_peak_V": lco.get("voltage_peak_V", float("nan")),
+            "two_way_peak_V": lco["voltage_peak_V"],
             "one_way_peak_V": one_way_peak(r["x1_m"], r["x2_m"]),
             "settled": s["stopped"] == "limit cycle",
             "periods_run": (s["end_time"] - s["warm_start"]["time"]) * lco.get("frequency_hz", 0),

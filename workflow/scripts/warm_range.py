@@ -14,11 +14,23 @@ from pathlib import Path
 
 import yaml
 
+from peh_io import write_json
+
 sm = snakemake  # noqa: F821 (the snakemake object)
 scene = yaml.safe_load(Path(sm.input.scene).read_text())
 source = json.loads(Path(sm.input.source).read_text())
 choice = json.loads(Path(sm.input.choice).read_text())
 name = sm.wildcards.range
+run_dir = Path(sm.output.summary).parent
+if choice.get("no_flutter"):  # nothing to run: the flag does not flutter, no range harvests
+    run_dir.mkdir(parents=True, exist_ok=True)
+    write_json(run_dir / "summary.json", {
+        "range": {"name": name, "x1_m": None, "x2_m": None}, "no_flutter": True,
+        "stopped": "no flutter", "lco": {"reached": False, "voltage_peak_V": 0.0},
+        "end_time": source["end_time"], "warm_start": {"time": source["end_time"]},
+        "seconds": 0.0})  # fmt: skip
+    Path(sm.log[0]).write_text(f"range {name}: no flutter at this condition, nothing to run\n")
+    sys.exit(0)
 beam = scene["beam"]
 x0 = beam["clamp"][0]  # the scene's axis is along x (direction 0)
 tip = x0 + beam["length"]
@@ -32,14 +44,13 @@ elif name.startswith("m"):
     x1, x2 = max(x0, mid - half), min(tip, mid + half)
 else:
     sys.exit(f"range '{name}': expected acc, best, cNNN (coverage %) or mNNN (centre, mm)")
-run_dir = Path(sm.output.summary).parent
 if sm.input.twin:  # the ACC choice is this range too: its run confirms both
     summary = json.loads(Path(sm.input.twin[0]).read_text())
     summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2, "same_run_as": "acc"}
     Path(sm.log[0]).write_text(f"range {name} [{x1:.4g}, {x2:.4g}] m is the ACC range: "
                                f"its run {sm.input.twin[0]}\n")  # fmt: skip
     run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_json(run_dir / "summary.json", summary)
     sys.exit(0)
 lco = source["lco"]
 if not lco.get("reached"):
@@ -63,4 +74,4 @@ if rc != 0:
     sys.exit(f"range {name} [{x1:.4g}, {x2:.4g}] m failed; end of {sm.log[0]}:\n" + "\n".join(tail))
 summary = json.loads((run_dir / "summary.json").read_text())
 summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2}
-(run_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+write_json(run_dir / "summary.json", summary)
