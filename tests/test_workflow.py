@@ -235,7 +235,8 @@ def test_a_condition_that_does_not_flutter_is_an_answer_in_the_report(tmp_path):
     report's table says 0 V with the decay, not a failure."""
     cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
     cfg["conditions"] = {"still": {"loads.base_acceleration": None, "time.end": 4.0,
-                                   "loads.pulse": {"force": 0.05, "start": 0.0, "duration": 0.1}}}  # fmt: skip
+                                   "loads.pulse": {"force": 0.05, "start": 0.0,
+                                                   "duration": 0.1}}}  # fmt: skip
     cfg["confirm"] = ["still"]
     cfg["scene"] = str(ROOT / cfg["scene"])
     path = tmp_path / "still.yaml"
