@@ -1,0 +1,174 @@
+"""The measured numbers of README.md and docs/, written from the records in
+benchmarks/measured/ so that no number in the text can drift from its record.
+
+A document holds generated blocks between two markers::
+
+    <!-- BEGIN measured:study_table -->
+    ...
+    <!-- END measured:study_table -->
+
+    python benchmarks/doc_numbers.py            # rewrite every block from the records
+    python benchmarks/doc_numbers.py --check    # exit 1 naming each stale block (a test)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+MEASURED = ROOT / "benchmarks/measured"
+DOCUMENTS = ("README.md", "docs/results.md", "docs/fluid-notes.md")
+BLOCK = re.compile(
+    r"(<!-- BEGIN measured:(?P<name>[a-z_]+) -->\n)(?P<body>.*?)(<!-- END measured:(?P=name) -->)",
+    re.S,
+)
+
+
+def _load(name: str):
+    return json.loads((MEASURED / name).read_text())
+
+
+def _span(values, spec: str) -> str:
+    lo, hi = min(values), max(values)
+    return (
+        format(lo, spec)
+        if format(lo, spec) == format(hi, spec)
+        else (f"{format(lo, spec)}-{format(hi, spec)}")
+    )
+
+
+def study_summary() -> str:
+    wall, rows = _load("study_flag_wall.json"), _load("study_flag.json")
+    minutes, seconds = divmod(int(wall["wall_s"]), 60)
+    done = [r for r in rows if r["state"] == "limit cycle"]
+    checked = sum(int(r["checked_times"] or 0) for r in rows)
+    c = wall["confirm"]
+    return (
+        f"Measured on commit {wall['commit']} in a fresh clone, nothing else running on the "
+        f"2-core machine: **{minutes} min {seconds} s**, {wall['jobs']} jobs, "
+        f"{wall['idle_core_minutes']:g} of {wall['job_core_minutes']} core-minutes idle. "
+        f"{len(done)} of {len(rows)} conditions on their limit cycles "
+        f"({_span([r['frequency_hz'] for r in done], '.1f')} Hz, tip amplitude "
+        f"{_span([r['tip_amplitude_m'] for r in done], '.3f')} m), each run "
+        f"{_span([r['job_wall_s'] / 60 for r in rows], '.1f')} min; checkMesh of "
+        f"{checked} written times: worst non-orthogonality "
+        f"{max(r['max_non_orthogonality'] for r in rows):.1f} deg, "
+        f"{sum(int(r['wrongly_oriented_faces']) for r in rows)} wrongly oriented faces. ACC "
+        f"is the best range or within {wall['acc_within_best_percent']:g} % of it in all "
+        f"{wall['rankings']} rankings; at {c['condition']} two-way "
+        f"{c['tip']['two_way_V']:g} V against {c['tip']['one_way_V']:g} V one-way (tip "
+        f"study), {c['length']['two_way_V']:g} against {c['length']['one_way_V']:g} V "
+        "(length study)."
+    )
+
+
+def study_table() -> str:
+    rows = _load("study_flag.json")
+    head = ("condition", "started from", "state", "simulated (periods)", "steps",
+            "wall of its steps", "iterations / correctors a step", "f", "tip amplitude",
+            "largest tip rotation", "worst non-orthogonality", "job wall")  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for r in rows:
+        lines.append(
+            f"| {r['condition']} | {r['warm_start_from']} | {r['state']} | "
+            f"{r['simulated_s']:.2f} s ({r['periods_simulated']:.1f}) | {r['steps']} | "
+            f"{r['wall_of_steps_s']:.0f} s | {r['iterations_per_step']:.2f} / "
+            f"{r['correctors_per_step']:.2f} | {r['frequency_hz']:.2f} Hz | "
+            f"{r['tip_amplitude_m']:.4f} m | {r['tip_rotation_max_rad']:.2f} rad | "
+            f"{r['max_non_orthogonality']:.1f} deg | {r['job_wall_s']:.0f} s |"
+        )
+    return "\n".join(lines)
+
+
+def turek_hron() -> str:
+    head = ("case", "mesh", "cells", "rotations, reuse", "amplitude", "error", "frequency",
+            "error", "wall per simulated s", "coupling iterations a step")  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for case in ("fsi3", "fsi2"):
+        rec = _load(f"turek_hron_{case}.json")
+        pub = rec["published"]
+        for r in rec["runs"]:
+            if not r.get("limit_cycle"):
+                continue
+            lines.append(
+                f"| {case.upper()} | {r['mesh']} | {r['cells']} | {r.get('rotation', '')}, "
+                f"{r.get('reuse', '')} | {1000 * r['amplitude_m']:.1f} mm | "
+                f"{100 * r['amplitude_error']:+.1f} % | "
+                f"{r['frequency_hz']:.3f} Hz | {100 * r['frequency_error']:+.1f} % | "
+                f"{r['wall_per_simulated_s']:.0f} s | {r['iterations_mean']:.2f} |"
+            )
+        lines.append(
+            f"| {case.upper()} | published | | | {1000 * pub['amplitude_m']:.2f} mm | | "
+            f"{pub['frequency_hz']:g} Hz | | | |"
+        )
+    return "\n".join(lines)
+
+
+def study_rankings() -> str:
+    rec = _load("study_flag_rankings.json")
+    lines = ["| condition | tip study: ACC range, V | best range, V | length study: ACC range, V "
+             "| best range, V |", "| --- | --- | --- | --- | --- |"]  # fmt: skip
+    for r in rec["rows"]:
+        cells = []
+        for study in ("tip", "length"):
+            s = r[study]
+            for which in ("acc", "best"):
+                a, b = s[f"{which}_m"]
+                cells.append(f"[{a:.3f}, {b:.3f}] m, {s[f'{which}_V']:.1f} V")
+        lines.append(f"| {r['condition']} | " + " | ".join(cells) + " |")
+    worst = min(min(r[s]["acc_V"] / r[s]["best_V"] for s in ("tip", "length")) for r in rec["rows"])
+    lines += ["", f"ACC over best, worst of the {2 * len(rec['rows'])} rankings: {worst:.4f}."]
+    return "\n".join(lines)
+
+
+BLOCKS = {
+    "study_rankings": study_rankings,
+    "study_summary": study_summary,
+    "study_table": study_table,
+    "turek_hron": turek_hron,
+}
+
+
+def refreshed(text: str) -> tuple[str, list[str]]:
+    """The text with every block rewritten, and the names of the blocks that changed."""
+    stale = []
+
+    def fill(m: re.Match) -> str:
+        name = m.group("name")
+        if name not in BLOCKS:
+            raise KeyError(f"unknown measured block '{name}' (known: {', '.join(BLOCKS)})")
+        body = BLOCKS[name]() + "\n"
+        if body != m.group("body"):
+            stale.append(name)
+        return m.group(1) + body + m.group(4)
+
+    return BLOCK.sub(fill, text), stale
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--check", action="store_true", help="only report stale blocks (exit 1)")
+    args = ap.parse_args(argv)
+    stale_all = []
+    for doc in DOCUMENTS:
+        path = ROOT / doc
+        if not path.exists():
+            continue
+        new, stale = refreshed(path.read_text())
+        stale_all += [f"{doc}: {name}" for name in stale]
+        if stale and not args.check:
+            path.write_text(new)
+    if stale_all:
+        verb = "stale (run python benchmarks/doc_numbers.py)" if args.check else "rewritten"
+        print("\n".join(f"{s}: {verb}" for s in stale_all))
+        return 1 if args.check else 0
+    print("every measured block matches its record")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
