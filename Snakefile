@@ -8,7 +8,7 @@
 #     -> two_way_ranges[condition, study] -> gather[study], robust -> report
 from snakemake.utils import min_version
 
-min_version("8.0")
+min_version("9.20")  # callable rule priorities
 
 
 # the default study, unless --configfile names another (Snakemake would merge the two

@@ -51,17 +51,6 @@ class Assembler:
         return sp.coo_matrix((ke.ravel(), (self._rows, self._cols)), shape=shape).tocsr()
 
 
-def banded_to_dense(ab: np.ndarray) -> np.ndarray:
-    """Dense matrix of banded storage (for tests and small eigenproblems)."""
-    n = ab.shape[1]
-    dense = np.zeros((n, n))
-    for k in range(ab.shape[0]):  # loop over the 11 diagonals only
-        offset = BANDS - k  # row k holds diagonal j - i = offset
-        idx = np.arange(max(0, -offset), min(n, n - offset))
-        dense[idx, idx + offset] = ab[k, idx + offset]
-    return dense
-
-
 def increment_ratio(dd: np.ndarray, d: np.ndarray, length: float) -> float:
     """Size of a Newton increment relative to the solution, translations and rotations apart.
 

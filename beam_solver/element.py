@@ -36,10 +36,6 @@ class ElementSet:
     h: np.ndarray  # (ne,) element lengths, m
     direction: float  # rad, undeformed axis angle
 
-    @property
-    def n_elements(self) -> int:
-        return self.h.size
-
 
 @dataclass(frozen=True)
 class Strains:

@@ -131,10 +131,6 @@ class BeamModel:
         dens = sec.EA * e.gamma1**2 + sec.GA * e.gamma2**2 + sec.EI * e.kappa**2
         return 0.5 * float(np.sum(self.elements.h * dens))
 
-    def nodal_load(self, node_forces: np.ndarray) -> np.ndarray:
-        """Global load vector from nodal (Fx, Fz, M) of shape (n_nodes, 3)."""
-        return np.asarray(node_forces, dtype=float).reshape(-1)
-
     def tip_load(self, force: tuple[float, float], moment: float) -> np.ndarray:
         f = np.zeros(self.n_dofs)
         f[-3:] = (force[0], force[1], moment)

@@ -24,10 +24,6 @@ class SectionProperties:
     theta: float = 0.0  # N m / V, electromechanical coupling e31 b (hS + hP)
     capacitance_per_length: float = 0.0  # F/m, 2 b eps33 / hP (two layers in parallel)
 
-    @property
-    def has_piezo(self) -> bool:
-        return self.capacitance_per_length > 0.0
-
 
 def laminate(beam: Beam) -> SectionProperties:
     """Section properties of the scene's beam (paper sec. 2.3 and 4.1).

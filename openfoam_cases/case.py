@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from foamlib import FoamCase, FoamFile
 
 from .lumped_point import LumpedAxis
 
@@ -75,11 +74,7 @@ class Manifest:
 
 
 class FluidCase:
-    """A pimpleFoam case built for the beam coupling.
-
-    ``case["system/controlDict"]`` is a foamlib :class:`FoamFile`; ``case.foam`` the
-    foamlib :class:`FoamCase` (time directories, fields).
-    """
+    """A pimpleFoam case built for the beam coupling: its folder and its manifest."""
 
     def __init__(self, path: str | Path):
         self.path = Path(path).resolve()
@@ -88,16 +83,6 @@ class FluidCase:
 
     def __repr__(self) -> str:
         return f"FluidCase({str(self.path)!r}: {self.manifest.description})"
-
-    def __getitem__(self, relpath: str) -> FoamFile:
-        p = self.path / relpath
-        if not p.is_file():
-            raise KeyError(f"{relpath}: no such file in {self.path}")
-        return FoamFile(p)
-
-    @property
-    def foam(self) -> FoamCase:
-        return FoamCase(self.path)
 
     @property
     def comms(self) -> Path:

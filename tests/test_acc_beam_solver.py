@@ -14,7 +14,6 @@ piezoelectric moment does not act on the beam) and ``two_way``.
   whatever the electrode position.
 """
 
-import importlib.util
 import math
 import subprocess
 import sys
@@ -43,14 +42,6 @@ def scene(coupling: str) -> dict:
     }
 
 
-def _solver_missing() -> str | None:
-    if importlib.util.find_spec("beam_solver") is None:
-        return "beam_solver is not installed"
-    if importlib.util.find_spec("beam_solver.__main__") is None:
-        return "beam_solver has no command line yet (python -m beam_solver run)"
-    return None
-
-
 def run_solver(tmp_path, coupling: str) -> dict:
     from peh_scene import parse_scene
 
@@ -64,8 +55,6 @@ def run_solver(tmp_path, coupling: str) -> dict:
         text=True,
         timeout=1800,
     )
-    if proc.returncode != 0 and "invalid choice" in proc.stderr and "run" in proc.stderr:
-        pytest.skip("beam_solver cannot run a scene yet (no 'run' command)")
     assert proc.returncode == 0, proc.stderr[-2000:]
     with np.load(out / "beam.npz") as npz:
         return {k: npz[k] for k in npz.files}
@@ -73,9 +62,6 @@ def run_solver(tmp_path, coupling: str) -> dict:
 
 @pytest.fixture(scope="module")
 def records(tmp_path_factory):
-    reason = _solver_missing()
-    if reason:
-        pytest.skip(reason)
     tmp = tmp_path_factory.mktemp("beam_solver")
     return {c: run_solver(tmp, c) for c in ("one_way", "two_way")}
 

@@ -9,12 +9,16 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from pathlib import Path
 
 from .history import UNSETTLED
 from .progress import PROGRESS, duration_text
 
 __all__ = ["run_state", "study_status"]
+
+#: a pimpleFoam log untouched for this long (s) belongs to no running run
+_LOG_QUIET_S = 120.0
 
 
 def _read(path: Path) -> dict | None:
@@ -73,7 +77,11 @@ def run_state(run_dir: Path) -> dict:
                 detail=f"{lco['frequency_hz']:.2f} Hz",
             )
         return row
-    if progress is not None:
+    log = run_dir / "fluid/log.pimpleFoam"
+    if log.exists() and time.time() - log.stat().st_mtime < _LOG_QUIET_S:
+        # a run without a progress line yet (its first interval, or an older version)
+        row.update(state="running", detail="pimpleFoam's log is being written")
+    elif progress is not None:
         row.update(state="interrupted", detail="its process is gone; the same command resumes")
     elif (run_dir / "fluid").is_dir():
         row.update(state="interrupted", detail="no progress yet")

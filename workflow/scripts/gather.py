@@ -8,12 +8,10 @@ import csv
 import json
 from pathlib import Path
 
-import numpy as np
-
 from acc import CircuitConstants, load_record
 from acc.optimum import optimal_resistance
-from acc.voltage import voltages
-from peh_signals import NotLimitCycleError, lco_period, steady_metrics
+from acc.robust import robust_design
+from peh_signals import NotLimitCycleError
 
 
 def _row(kind, table):
@@ -82,14 +80,8 @@ def summary_rows(conditions, study, study_dir):
     return out
 
 
-#: loads of the robust design's search, Ohm
-LOADS = np.logspace(1, 8, 29)
-
-
-def robust_design(conditions, study_dir, stations=30, loads=LOADS):
-    """The range and load with the largest worst-case (and mean) one-way power over all
-    conditions, among all pairs of ``stations`` equally spaced stations; and what each
-    condition loses against its own best on the same grid."""
+def robust_rows(conditions, study_dir):
+    """The conditions' records (those whose flag flutters) to acc.robust_design."""
     records = {}
     for cond in conditions:
         d = Path(study_dir) / cond
@@ -97,44 +89,7 @@ def robust_design(conditions, study_dir, stations=30, loads=LOADS):
         rec = load_record(run / "beam.npz", 0.0)
         if rec.outcome is None:  # a flag that does not flutter is no condition to serve
             records[cond] = rec
-    conditions = list(records)
-    if not conditions:
-        return []
-    x = next(iter(records.values())).x
-    grid = np.linspace(x[0], x[-1], stations)
-    i, j = np.triu_indices(stations, k=1)
-    pairs = np.column_stack([grid[i], grid[j]])
-    nr, nl = len(pairs), len(loads)
-    ranges = np.repeat(pairs, nl, axis=0)
-    R = np.tile(loads, nr)
-    power = np.full((len(conditions), nr * nl), np.nan)
-    for k, rec in enumerate(records.values()):
-        try:
-            T = lco_period(rec.t, rec.Q)
-            phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R, period=T)
-            m = steady_metrics(rec.t, phi, R, period=T)
-            power[k] = np.where(m.steady, m.mean_power, np.nan)
-        except NotLimitCycleError:
-            continue
-    worst, mean = np.nanmin(power, axis=0), np.nanmean(power, axis=0)
-    own_best = np.nanmax(power, axis=1)
-    rows = []
-    for goal, score in (("worst_case", worst), ("mean", mean)):
-        b = int(np.nanargmax(score))
-        for k, cond in enumerate(conditions):
-            rows.append(
-                {
-                    "goal": goal,
-                    "x1_m": ranges[b, 0],
-                    "x2_m": ranges[b, 1],
-                    "R_Ohm": R[b],
-                    "condition": cond,
-                    "power_W": power[k, b],
-                    "own_best_W": own_best[k],
-                    "loss_percent": 100.0 * (1.0 - power[k, b] / own_best[k]),
-                }
-            )
-    return rows
+    return robust_design(records)
 
 
 def write_csv(path, rows):
@@ -151,6 +106,6 @@ if __name__ == "__main__":
     sm = snakemake  # noqa: F821 (the snakemake object)
     conds = list(sm.params.conditions)
     if "robust" in sm.output.keys():
-        write_csv(sm.output.robust, robust_design(conds, sm.params.study_dir))
+        write_csv(sm.output.robust, robust_rows(conds, sm.params.study_dir))
     else:
         write_csv(sm.output.summary, summary_rows(conds, sm.wildcards.study, sm.params.study_dir))
