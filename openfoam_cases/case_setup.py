@@ -16,6 +16,14 @@ from foamlib import FoamFieldFile, FoamFile
 from .case import FluidCase
 from .lumped_point import LumpedAxis, movement_dict
 
+#: PIMPLE's outer loop may end only after a corrector whose mesh motion solve had nothing
+#: to do: pimpleControl checks every solved field listed in residualControl, the motion
+#: solver's cellDisplacement included, and its initial residual is about 1e-16 once the
+#: coupling holds the interface still against 1e-5 and more while the interface moves
+#: (the 15 m/s flag). So the coupling, not the fluid's own residuals, ends a step: in a
+#: slow flow U and p meet outer_tolerance while the interface still moves.
+HELD_STILL = {"tolerance": 1e-10, "relTol": 0.0}
+
 __all__ = [
     "BuildError",
     "CONSTRAINT_TYPES",
