@@ -14,14 +14,14 @@ from __future__ import annotations
 import csv
 import io
 import json
-import shutil
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-from peh_scene import Scene, stored_scene
+from peh_scene import Scene
 from peh_signals import classify_motion
 
 from ..dynamics import DynamicBeam, NewtonError
@@ -36,16 +36,9 @@ from .history import UNSETTLED, write_unsettled
 from .interface import InterfaceMap
 from .lco import NO_FLUTTER, Settled, lco_summary, settle_state, tip_motion
 from .progress import PROGRESS, RunProgress
-from .restart import (
-    CHECKPOINTS,
-    CheckpointWriter,
-    gather_fluid_times,
-    has_restart_point,
-    latest_checkpoint_time,
-    latest_restart,
-    prune_checkpoints,
-)
-from .warm_start import WARM_START, source_moment, warm_case, warm_voltage
+from .restart import CheckpointWriter, latest_checkpoint_time, prune_checkpoints
+from .start import plan_start, start_case
+from .warm_start import WARM_START, source_moment, warm_voltage
 
 __all__ = ["accelerator_for", "run_fsi"]
 
@@ -60,66 +53,6 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
     if c.method == "aitken":
         return Aitken(omega0=c.omega, **tol)
     return ConstantRelaxation(c.omega, **tol)
-
-
-#: time fields that may change between a run and its resumption (extending it)
-_RESUMABLE_TIME = ("end", "span", "settle")
-
-
-def _without_end(dump: dict) -> dict:
-    """A scene dump without time.end, span and settle: extending a run is resuming it."""
-    time_ = {k: v for k, v in (dump.get("time") or {}).items() if k not in _RESUMABLE_TIME}
-    return {**dump, "time": time_}
-
-
-def _holds_this_run(out_dir: Path, scene: Scene) -> bool:
-    """``out_dir`` holds a run of ``scene`` (time.end, span and settle aside)."""
-    before = stored_scene(out_dir / "scene.json")
-    now = _without_end(scene.model_dump(mode="json"))
-    return before is not None and _without_end(before.model_dump(mode="json")) == now
-
-
-def _prepare_case(scene: Scene, out_dir: Path, overwrite: bool, say, restart_changed: bool = False):
-    """The run's fluid case and restart point: resume a stopped run of the same scene.
-
-    Returns (case, checkpoint or None). A run of another scene is refused, or with
-    ``restart_changed`` replaced.
-    """
-    from foamlib import FoamFile
-
-    from openfoam_cases import FluidCase, build_case
-
-    scene_file = out_dir / "scene.json"
-    case_dir = out_dir / "fluid"
-    now = scene.model_dump(mode="json")
-    if case_dir.exists() and not overwrite:
-        other = not _holds_this_run(out_dir, scene)
-        if other and restart_changed:
-            return _prepare_case(scene, out_dir, True, say)
-        if other:
-            raise ValueError(
-                f"{out_dir}: holds a run of another scene (or an incomplete one); "
-                "use --overwrite to start again (only time.end may change to extend a run)"
-            )
-        checkpoint = latest_restart(out_dir, scene.fluid.dt)
-        if checkpoint is not None and checkpoint.time > scene.time.end:
-            raise ValueError(
-                f"time.end: {scene.time.end} s is before the run's checkpoint at "
-                f"{checkpoint.time:g} s; use --overwrite to start again"
-            )
-        if checkpoint is not None:
-            write_json(scene_file, now)
-            with FoamFile(case_dir / "system/controlDict") as f:
-                f["startFrom"] = "latestTime"
-            if say:
-                say(f"resuming from t = {checkpoint.time:g} s")
-            return FluidCase(case_dir), checkpoint
-        overwrite = True  # nothing to resume: start again
-    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
-    (out_dir / WARM_START).unlink(missing_ok=True)
-    case = build_case(scene, case_dir, end_time=scene.time.end, overwrite=overwrite, progress=say)
-    write_json(scene_file, now)
-    return case, None
 
 
 def _write_table(path: Path, table: list[dict]) -> None:
@@ -169,6 +102,129 @@ def _end_time(scene: Scene, start: float) -> tuple[float, str]:
     return start + scene.time.span, "time.span"
 
 
+@dataclass
+class _BeamSide:
+    """The beam, its loads, interface, recorder and accelerator, at the run's start."""
+
+    model: BeamModel
+    beam: DynamicBeam
+    loads: SceneLoads
+    iface: InterfaceMap
+    recorder: Recorder
+    accelerator: Accelerator
+    result: object = None  # the recorded result, once the run ended
+
+    @classmethod
+    def start(cls, scene: Scene, case, checkpoint, warm, warm_scene) -> _BeamSide:
+        model = BeamModel(scene)
+        beam = DynamicBeam(
+            model, scene.time.rho_inf, scene.newton.tolerance, scene.newton.max_iterations
+        )
+        loads = SceneLoads(model, scene)
+        iface = InterfaceMap(model, np.asarray(case.s), scene.coupling.rotation)
+        recorder = Recorder(model, scene.output.stations)
+        accelerator = accelerator_for(scene, iface.n)
+        if warm is not None:
+            # the source's motion and fluid load; the new circuit at its one-way voltage,
+            # the change of the piezoelectric moment balanced statically
+            b = warm.beam
+            state = beam.start(
+                b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
+            )
+            accelerator.restore(warm.accelerator, new_tolerance=True)
+            recorder.add(state.t, state.d, state.phi)
+        elif checkpoint is None:
+            d0 = np.zeros(model.n_dofs)
+            if scene.initial is not None:
+                d0 = initial_displacement(model, scene.initial)
+            state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
+            recorder.add(state.t, state.d, state.phi)
+        else:
+            beam.restore(checkpoint.beam)
+            accelerator.restore(checkpoint.accelerator)
+            recorder.restore(checkpoint.recorder)
+        return cls(model, beam, loads, iface, recorder, accelerator)
+
+    def tip(self, result) -> np.ndarray:
+        """The transverse tip displacement of a recorded result, m."""
+        rest, n = self.model.elements.X[-1], self.model.normal
+        return (result.x[:, -1] - rest[0]) * n[0] + (result.z[:, -1] - rest[1]) * n[1]
+
+
+def _stopped(exc: Exception, scene: Scene, out_dir: Path, beam, recorder) -> RunStopped:
+    """Which step, the cause, the remedy and the checkpoint kept, in words and in
+    stopped.json (kept beside the checkpoints: a failed job's outputs are deleted, this is
+    not; tables and reports read why and where a run stopped from it)."""
+    last = beam.checkpoint()
+    tip_rotation = float(np.max(np.abs(recorder.d[: recorder.n, -1])))
+    kept = latest_checkpoint_time(out_dir)
+    cause = str(exc).split("\n")[0]
+    remedy = _remedy(exc, scene)
+    lines = [
+        f"stopped in step {last.step + 1} (after t = {last.t:.6g} s; largest tip rotation "
+        f"so far {tip_rotation:.3g} rad): {cause}",
+        f"remedy: {remedy}",
+    ]
+    if kept is not None:
+        lines.append(f"checkpoint kept: t = {kept:g} s in {out_dir}")
+    if getattr(exc, "tail", ""):
+        lines.append(exc.tail)
+    write_json(out_dir / STOPPED, {
+        "step": last.step + 1, "after_t_s": float(last.t), "tip_rotation_max_rad": tip_rotation,
+        "cause": cause, "kind": type(exc).__name__, "remedy": remedy, "checkpoint_t_s": kept,
+    })  # fmt: skip
+    return RunStopped("\n".join(lines))
+
+
+def _summary(side: _BeamSide, scene, out_dir, driver, fluid, case, checkpoint, wall) -> dict:
+    """beam.npz, coupling.csv and the summary of a run that ended (its end still to say)."""
+    result = side.recorder.result(scene, side.model.electrode is not None, {})
+    side.result = result
+    warm = out_dir / WARM_START
+    summary = {
+        "analysis": "fsi",
+        "seconds": wall,
+        "resumed_from": checkpoint.time if checkpoint is not None else None,
+        "warm_start": json.loads(warm.read_text()) if warm.exists() else None,
+        "end_time": float(side.recorder.t[side.recorder.n - 1]),
+        "coupling": driver.summary(),
+        "fluid_timings": fluid.timings.as_dict(),
+        "cells": case.manifest.cells,
+        "lumped_points": int(side.iface.n),
+        "beam_newton_iterations": side.beam.stats.newton_iterations,
+        "short_wave_rotation": side.recorder.short_wave_rotation(),
+    }
+    if result.voltage is not None and result.voltage.size:
+        summary["voltage_max_abs"] = float(np.max(np.abs(result.voltage)))
+    tip = side.tip(result)
+    summary["tip_max_abs_m"] = float(np.max(np.abs(tip)))
+    summary["lco"] = lco_summary(result.t, tip, result.voltage)
+    _write_table(out_dir / "coupling.csv", driver.table())
+    return summary
+
+
+def _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time) -> None:
+    """What the motion did (summary["outcome"]); beam.npz, with the no-flutter mark the
+    criterion reads; for a run its cap ended, the history that the workflow keeps."""
+    settle = scene.time.settle
+    t, tip = tip_motion(side.recorder, side.model, since)
+    rtol, periods = (settle.rtol, settle.periods) if settle is not None else (0.02, 4)
+    outcome = classify_motion(t, tip, rtol=rtol, min_periods=periods).as_dict()
+    if ended == NO_FLUTTER:
+        outcome["kind"] = "decaying"
+    summary["outcome"] = outcome
+    result = side.result
+    arrays = result.arrays()
+    if ended == NO_FLUTTER:  # the criterion then ranks nothing: every range harvests 0 V
+        arrays["outcome"] = np.array(NO_FLUTTER)
+    write_npz(out_dir / "beam.npz", **arrays)
+    if settle is not None and ended is None:
+        write_unsettled(out_dir, result.t, side.tip(result), result.voltage, {
+            "cap": cap, "end_s": end_time, "outcome": outcome,
+            "reason": f"not settled by {cap} ({end_time:g} s): {outcome['reason']}",
+        })  # fmt: skip
+
+
 def run_fsi(
     scene: Scene,
     out_dir: str | Path,
@@ -202,53 +258,14 @@ def run_fsi(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     say = (lambda line: tqdm.write(line)) if progress else None
-    warm = None
-    if warm_start is not None and restart_changed and (out_dir / "fluid").exists():
-        overwrite = overwrite or not _holds_this_run(out_dir, scene)
-    if warm_start is not None and not overwrite and (out_dir / "fluid").exists():
-        gather_fluid_times(out_dir)  # a killed parallel run's restart points count too
-    if (
-        warm_start is not None
-        and not overwrite
-        and (out_dir / "fluid").exists()
-        and not has_restart_point(out_dir, scene.fluid.dt)
-    ):
-        # a warm start stopped before its first restart point: start it again from its
-        # source (a resume would find no point and start from rest)
-        overwrite = True
-    if warm_start is not None and (overwrite or not (out_dir / "fluid").exists()):
-        case, warm, warm_scene = warm_case(scene, out_dir, Path(warm_start), say)
-        checkpoint = None
-    else:
-        case, checkpoint = _prepare_case(scene, out_dir, overwrite, say, restart_changed)
+    plan = plan_start(scene, out_dir, overwrite=overwrite, restart_changed=restart_changed,
+                      warm_start=warm_start)  # fmt: skip
+    case, checkpoint, warm, warm_scene = start_case(plan, scene, out_dir, say)
+    if not progress:  # the job log says how the run starts, and why
+        print(plan.describe(), flush=True)
 
-    model = BeamModel(scene)
-    beam = DynamicBeam(
-        model, scene.time.rho_inf, scene.newton.tolerance, scene.newton.max_iterations
-    )
-    loads = SceneLoads(model, scene)
-    iface = InterfaceMap(model, np.asarray(case.s), scene.coupling.rotation)
-    recorder = Recorder(model, scene.output.stations)
-    accelerator = accelerator_for(scene, iface.n)
-    if warm is not None:
-        # the source's motion and fluid load; the new circuit at its one-way voltage, the
-        # change of the piezoelectric moment balanced statically
-        b = warm.beam
-        state = beam.start(
-            b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
-        )
-        accelerator.restore(warm.accelerator, new_tolerance=True)
-        recorder.add(state.t, state.d, state.phi)
-    elif checkpoint is None:
-        d0 = np.zeros(model.n_dofs)
-        if scene.initial is not None:
-            d0 = initial_displacement(model, scene.initial)
-        state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
-        recorder.add(state.t, state.d, state.phi)
-    else:
-        beam.restore(checkpoint.beam)
-        accelerator.restore(checkpoint.accelerator)
-        recorder.restore(checkpoint.recorder)
+    side = _BeamSide.start(scene, case, checkpoint, warm, warm_scene)
+    model, beam, recorder, accelerator = side.model, side.beam, side.recorder, side.accelerator
     # progress in simulated seconds: with an adaptive fluid step the step count is unknown
     first = beam.checkpoint()  # the start, or the state resumed from
     done = first.step
@@ -303,9 +320,9 @@ def run_fsi(
     driver = CouplingDriver(
         beam,
         fluid,
-        iface,
+        side.iface,
         accelerator,
-        external_load=loads,
+        external_load=side.loads,
         on_max_iterations=scene.coupling.on_max_iterations,
         on_commit=on_commit,
         predictor=scene.coupling.predictor,
@@ -325,88 +342,15 @@ def run_fsi(
             what = "on its limit cycle" if ended == "limit cycle" else "its motion died away"
             say(f"{what} at t = {beam.checkpoint().t:.4g} s: stopping")
     except (FluidFailed, CouplingError, NewtonError) as exc:
-        last = beam.checkpoint()
-        tip_rotation = float(np.max(np.abs(recorder.d[: recorder.n, -1])))
-        kept = latest_checkpoint_time(out_dir)
-        cause = str(exc).split("\n")[0]
-        remedy = _remedy(exc, scene)
-        lines = [
-            f"stopped in step {last.step + 1} (after t = {last.t:.6g} s; largest tip rotation "
-            f"so far {tip_rotation:.3g} rad): {cause}",
-            f"remedy: {remedy}",
-        ]
-        if kept is not None:
-            lines.append(f"checkpoint kept: t = {kept:g} s in {out_dir}")
-        if getattr(exc, "tail", ""):
-            lines.append(exc.tail)
-        # kept beside the checkpoints (a failed job's outputs are deleted, this is not):
-        # tables and reports read why and where a run stopped from here
-        write_json(
-            out_dir / STOPPED,
-            {
-                "step": last.step + 1,
-                "after_t_s": float(last.t),
-                "tip_rotation_max_rad": tip_rotation,
-                "cause": cause,
-                "kind": type(exc).__name__,
-                "remedy": remedy,
-                "checkpoint_t_s": kept,
-            },
-        )
-        raise RunStopped("\n".join(lines)) from exc
+        raise _stopped(exc, scene, out_dir, beam, recorder) from exc
     finally:
         fluid.finish()
         bar.close()
     wall = time.perf_counter() - tic
 
-    result = recorder.result(scene, model.electrode is not None, {})
-    arrays = result.arrays()
-    if ended == NO_FLUTTER:  # the criterion then ranks nothing: every range harvests 0 V
-        arrays["outcome"] = np.array(NO_FLUTTER)
-    write_npz(out_dir / "beam.npz", **arrays)
-    _write_table(out_dir / "coupling.csv", driver.table())
-    summary = {
-        "analysis": "fsi",
-        "seconds": wall,
-        "resumed_from": checkpoint.time if checkpoint is not None else None,
-        "warm_start": (
-            json.loads((out_dir / WARM_START).read_text())
-            if (out_dir / WARM_START).exists()
-            else None
-        ),
-        "end_time": float(recorder.t[recorder.n - 1]),
-        # "limit cycle" or "no flutter" (time.settle), else the cap that ended it
-        "stopped": ended or cap,
-        "coupling": driver.summary(),
-        "fluid_timings": fluid.timings.as_dict(),
-        "cells": case.manifest.cells,
-        "lumped_points": int(iface.n),
-        "beam_newton_iterations": beam.stats.newton_iterations,
-        "short_wave_rotation": recorder.short_wave_rotation(),
-    }
-    if result.voltage is not None and result.voltage.size:
-        summary["voltage_max_abs"] = float(np.max(np.abs(result.voltage)))
-    rest = model.elements.X[-1]
-    tip = (result.x[:, -1] - rest[0]) * model.normal[0] + (
-        result.z[:, -1] - rest[1]
-    ) * model.normal[1]
-    summary["tip_max_abs_m"] = float(np.max(np.abs(tip)))
-    summary["lco"] = lco_summary(result.t, tip, result.voltage)
-    t_since, tip_since = tip_motion(recorder, model, since)
-    rtol = settle.rtol if settle is not None else 0.02
-    periods = settle.periods if settle is not None else 4
-    summary["outcome"] = classify_motion(
-        t_since, tip_since, rtol=rtol, min_periods=periods
-    ).as_dict()
-    if ended == NO_FLUTTER:
-        summary["outcome"]["kind"] = "decaying"
-    if settle is not None and ended is None:
-        # not settled by its cap: a record the workflow does not delete with the outputs
-        write_unsettled(
-            out_dir, result.t, tip, result.voltage,
-            {"cap": cap, "end_s": end_time, "outcome": summary["outcome"],
-             "reason": f"not settled by {cap} ({end_time:g} s): {summary['outcome']['reason']}"},
-        )  # fmt: skip
+    summary = _summary(side, scene, out_dir, driver, fluid, case, checkpoint, wall)
+    summary["stopped"] = ended or cap  # limit cycle or no flutter (time.settle), or the cap
+    _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time)
     final = shown.report(beam.checkpoint(), recorder, model, driver, status=summary["stopped"])
     if not progress:
         print(f"ended: {summary['stopped']} | " + RunProgress.line(final), flush=True)
