@@ -180,10 +180,14 @@ def warm_start_arg(wildcards, input):
     return f"--warm-start {Path(input.source[0]).parent}" if input.source else ""
 
 
+#: each condition's full-coverage run folder: fsi/ (coupled) or beam/ (structure only);
+#: the one place that decides it (rules and scripts take it from here)
+RUN_KIND = {c: "fsi" if coupled(c) else "beam" for c in CONDITIONS}
+
+
 def record_dir(wildcards):
-    """Folder of a condition's full-coverage run: fsi/ (coupled) or beam/ (structure)."""
-    kind = "fsi" if coupled(wildcards.condition) else "beam"
-    return f"{STUDY_DIR}/{wildcards.condition}/{kind}"
+    """Folder of a condition's full-coverage run."""
+    return f"{STUDY_DIR}/{wildcards.condition}/{RUN_KIND[wildcards.condition]}"
 
 
 def record(wildcards):
@@ -211,7 +215,7 @@ def two_way_tables(wildcards):
 
 REPORT_ARGS = (
     f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} "
-    f"--conditions {' '.join(CONDITIONS)}"
+    f"--conditions {' '.join(CONDITIONS)} --kinds {' '.join(RUN_KIND.values())}"
 )
 
 

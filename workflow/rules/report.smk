@@ -57,6 +57,7 @@ rule gather:
         ),
     params:
         conditions=list(CONDITIONS),
+        kinds=RUN_KIND,
         study_dir=lambda wildcards, output: str(Path(output[0]).parent),
     log:
         f"logs/{NAME}/gather_{{study}}.log",
@@ -78,6 +79,7 @@ rule robust:
         ),
     params:
         conditions=list(CONDITIONS),
+        kinds=RUN_KIND,
         study_dir=lambda wildcards, output: str(Path(output[0]).parent),
     log:
         f"logs/{NAME}/robust.log",

@@ -19,11 +19,11 @@ def _row(kind, table):
     return max(rows, key=lambda r: float(r["peak_voltage_V"])) if rows else None
 
 
-def summary_rows(conditions, study, study_dir):
+def summary_rows(conditions, kinds, study, study_dir):
     out = []
     for cond in conditions:
         d = Path(study_dir) / cond
-        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
+        run = d / kinds[cond]
         s = json.loads((run / "summary.json").read_text())
         ch = json.loads((d / f"acc/{study}/choice_{study}.json").read_text())
         with open(d / f"acc/{study}/ranking_{study}.csv", newline="") as f:
@@ -80,13 +80,11 @@ def summary_rows(conditions, study, study_dir):
     return out
 
 
-def robust_rows(conditions, study_dir):
+def robust_rows(conditions, kinds, study_dir):
     """The conditions' records (those whose flag flutters) to acc.robust_design."""
     records = {}
     for cond in conditions:
-        d = Path(study_dir) / cond
-        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
-        rec = load_record(run / "beam.npz", 0.0)
+        rec = load_record(Path(study_dir) / cond / kinds[cond] / "beam.npz", 0.0)
         if rec.outcome is None:  # a flag that does not flutter is no condition to serve
             records[cond] = rec
     return robust_design(records)
@@ -106,6 +104,9 @@ if __name__ == "__main__":
     sm = snakemake  # noqa: F821 (the snakemake object)
     conds = list(sm.params.conditions)
     if "robust" in sm.output.keys():
-        write_csv(sm.output.robust, robust_rows(conds, sm.params.study_dir))
+        write_csv(sm.output.robust, robust_rows(conds, sm.params.kinds, sm.params.study_dir))
     else:
-        write_csv(sm.output.summary, summary_rows(conds, sm.wildcards.study, sm.params.study_dir))
+        write_csv(
+            sm.output.summary,
+            summary_rows(conds, sm.params.kinds, sm.wildcards.study, sm.params.study_dir),
+        )

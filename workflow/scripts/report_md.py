@@ -65,11 +65,11 @@ def failure(logs, study_dir, cond):
     return "not run"
 
 
-def cost_rows(study_dir, conditions):
+def cost_rows(study_dir, conditions, kinds):
     rows = []
     for cond in conditions:
         d = study_dir / cond
-        run = d / ("fsi" if (d / "fsi/summary.json").exists() else "beam")
+        run = d / kinds[cond]
         if not (run / "summary.json").exists():
             continue
         s = json.loads((run / "summary.json").read_text())
@@ -104,6 +104,9 @@ def main():
     ap.add_argument("--name", required=True)
     ap.add_argument("--studies", nargs="+", required=True)
     ap.add_argument("--conditions", nargs="+", required=True)
+    ap.add_argument(
+        "--kinds", nargs="+", required=True, help="each condition's run folder: fsi or beam"
+    )
     ap.add_argument("--logs", default="logs")
     ap.add_argument(
         "--incomplete",
@@ -226,7 +229,7 @@ def main():
             "correctors / step",
             "fluid / beam / exchange (%)",
         ],
-        cost_rows(study_dir, args.conditions),
+        cost_rows(study_dir, args.conditions, dict(zip(args.conditions, args.kinds, strict=True))),
     )
     if failed:
         L += ["## Failed conditions", ""]

@@ -1,0 +1,1 @@
+"""The Snakemake workflow: rules, schemas, glue scripts and report captions."""
