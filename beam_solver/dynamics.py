@@ -42,6 +42,11 @@ class NewtonError(RuntimeError):
     """Newton's method did not converge; the message says where and what to try."""
 
 
+#: the interval whose inertia balances a warm start's moment change when the static
+#: balance fails (modes above about 1 / (2 pi h) = 16 kHz take it statically)
+BALANCE_INTERVAL = 1.0e-5
+
+
 @dataclass(frozen=True)
 class BeamState:
     """Everything needed to continue a run (also the checkpoint)."""
@@ -164,21 +169,41 @@ class DynamicBeam:
                     break  # this split failed; try finer parts
             else:
                 return d
+        # a state that only its inertia holds (a flag mid-swing on the slow branch, its
+        # axial force past what a static flag could carry): the static tangent is
+        # indefinite and Newton wanders off. Balance the change with the inertia of a short
+        # interval instead: modes above 1 / BALANCE_INTERVAL take it statically (the
+        # electrode ends' shear-rotation modes of MHz), the bending modes keep their motion
+        d = d0.copy()
+        res = self._newton_static(d, f_start + change, ref, inertia=BALANCE_INTERVAL, d0=d0)
+        if np.isfinite(res) and res <= 1e-6 * ref:
+            return d
         raise NewtonError(
-            f"start: the static balance of the electrode moment failed in 16 parts "
-            f"(residual {res:.2e} N of {ref:.2e} N)"
+            f"start: the static balance of the electrode moment failed in 16 parts and with "
+            f"the inertia of {BALANCE_INTERVAL:g} s (residual {res:.2e} N of {ref:.2e} N)"
         )
 
-    def _newton_static(self, d: np.ndarray, target: np.ndarray, ref: float) -> float:
-        """Newton on ``f(d) = target`` from ``d`` (updated in place); the residual left."""
+
+    def _newton_static(
+        self, d: np.ndarray, target: np.ndarray, ref: float, inertia=None, d0=None
+    ) -> float:
+        """Newton on ``f(d) = target`` from ``d`` (updated in place); the residual left.
+        With ``inertia`` (an interval h, s) on ``f(d) + M (d - d0) / h^2 = target``."""
         m = self.model
-        f, k = m.internal(d)
+
+        def forces(d):
+            f, k = m.internal(d)
+            if inertia is None:
+                return f, k
+            return f + (m.M @ (d - d0)) / inertia**2, k + m.M_banded / inertia**2
+
+        f, k = forces(d)
         res = _norm((target - f)[3:])
         for _ in range(self.max_iterations):
             if res <= self.tolerance * ref:
                 break
             d[3:] += solve_banded(k[:, 3:], (target - f)[3:])
-            f, k = m.internal(d)
+            f, k = forces(d)
             res, last = _norm((target - f)[3:]), res
             if res > 0.5 * last and res <= 1e-6 * ref:  # round-off, near enough
                 break

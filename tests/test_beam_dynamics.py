@@ -144,3 +144,38 @@ def test_a_large_electrode_moment_is_balanced_on_a_limit_cycle_state():
     err = np.linalg.norm((f1 - f0 - gained)[3:]) / np.linalg.norm(gained[3:])
     assert err < 1e-6
     assert np.abs(st.d[5::3] - s["d"][5::3]).max() > 0.01  # the moment bent the flag
+
+
+def test_a_state_only_its_inertia_holds_takes_the_moment_with_that_inertia():
+    """The slow branch's limit cycle at 12.1 m/s (t = 0.85 s, coarse level): its axial
+    force is past what the static flag carries, so the static balance of a new electrode's
+    moment diverges; the balance with the inertia of 1e-5 s takes it instead, locally (a
+    milliradian at the tip) and exactly: f(d) + M (d - d0) / h^2 = f(d0) + theta phi b."""
+    from pathlib import Path
+
+    import yaml
+
+    from beam_solver.dynamics import BALANCE_INTERVAL
+    from beam_solver.model import BeamModel
+    from peh_scene import parse_scene
+
+    root = Path(__file__).resolve().parents[1]
+    data = yaml.safe_load((root / "config/scenes/paper_flag.yaml").read_text())
+    data.pop("fluid"), data.pop("coupling")
+    data["loads"], data["time"] = {}, {"end": 0.1, "dt": 6.25e-4}
+    data["circuit"].update(electrode=[0.49, 0.7], coupling="two_way")
+    model = BeamModel(parse_scene(data))
+    s = np.load(Path(__file__).parent / "data/flag_v12p1_lco_state.npz")
+    beam = DynamicBeam(model, 0.8, 1e-8, 25)
+    phi0 = 67.6  # the one-way voltage of [0.49, 0.70] m there
+    change = beam._theta * phi0 * beam._b
+    f0, _ = model.internal(s["d"], with_tangent=False)
+    ref = np.linalg.norm((f0 + change)[3:])
+    static = beam._newton_static(np.array(s["d"]), f0 + change, ref)  # without inertia
+    assert not static <= 1e-6 * ref  # diverged (or NaN): the static tangent is indefinite
+    st = beam.start(float(s["t"]), s["d"], s["v"], s["g"], phi0)
+    f1, _ = model.internal(st.d, with_tangent=False)
+    held = model.M @ (st.d - s["d"]) / BALANCE_INTERVAL**2
+    err = np.linalg.norm((f1 + held - f0 - change)[3:]) / np.linalg.norm(change[3:])
+    assert err < 1e-6
+    assert 1e-4 < abs(st.d[-1] - s["d"][-1]) < 5e-3  # the tip turned by about a milliradian
