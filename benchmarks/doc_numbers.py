@@ -125,7 +125,21 @@ def study_rankings() -> str:
     return "\n".join(lines)
 
 
+def step_end() -> str:
+    rows = _load("hard_cases_step_end.json")
+    head = "| run | steps | unconverged | iterations / correctors a step | wall | worst non-orth. |"
+    lines = [head, "| --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        lines.append(
+            f"| {r['case']} | {r['steps']} | {r['unconverged_steps']} | "
+            f"{r['iterations_per_step']:.2f} / {r['correctors_per_step']:.2f} | "
+            f"{r['seconds']:.0f} s | {r['max_non_orthogonality']:.1f} deg |"
+        )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "step_end": step_end,
     "study_rankings": study_rankings,
     "study_summary": study_summary,
     "study_table": study_table,
