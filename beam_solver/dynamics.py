@@ -183,7 +183,6 @@ class DynamicBeam:
             f"the inertia of {BALANCE_INTERVAL:g} s (residual {res:.2e} N of {ref:.2e} N)"
         )
 
-
     def _newton_static(
         self, d: np.ndarray, target: np.ndarray, ref: float, inertia=None, d0=None
     ) -> float:

@@ -15,8 +15,6 @@ so a failed build leaves nothing half-written. Steps:
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -24,6 +22,7 @@ from typing import Any
 import numpy as np
 from foamlib import FoamFieldFile, FoamFile
 
+from peh_io import atomic_dir
 from peh_scene import Scene
 from peh_scene.fluid import Fluid
 
@@ -32,7 +31,7 @@ from .case_setup import (
     HELD_STILL,
     BuildError,
     forces_function,
-    install_case,
+    opened_case,
     write_coupling,
     write_dict,
 )
@@ -290,8 +289,7 @@ def build_case(
     if end_time is None:
         end_time = scene.time.end if scene.time is not None else 1.0
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with atomic_dir(out) as tmp:  # a failed build leaves nothing, nor half a case
         say(f"building {geometry.description} in {out}")
         _copy_templates(tmp)
         functions = {
@@ -336,7 +334,4 @@ def build_case(
             cells=report.cells if report.cells > 0 else geometry.mesh.n_cells,
             viscous_traction=fluid.viscous_traction,
         ).write(tmp / MANIFEST_NAME)
-        return install_case(tmp, out, report)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    return opened_case(out, report)

@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from peh_io import write_json
+
 from .lumped_point import LumpedAxis
 
 __all__ = ["FluidCase", "Manifest", "MANIFEST_NAME"]
@@ -59,7 +61,7 @@ class Manifest:
         return LumpedAxis(tuple(self.origin), self.direction, self.z)
 
     def write(self, path: Path) -> None:
-        Path(path).write_text(json.dumps(asdict(self), indent=2) + "\n")
+        write_json(path, asdict(self))
 
     @classmethod
     def read(cls, path: Path) -> Manifest:

@@ -7,7 +7,6 @@ function object and comms directory, and install it the same way.
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +28,7 @@ __all__ = [
     "CONSTRAINT_TYPES",
     "MOTION_SOLVERS",
     "forces_function",
-    "install_case",
+    "opened_case",
     "patch_types",
     "write_coupling",
     "write_dict",
@@ -121,11 +120,8 @@ def write_coupling(
     (case / "case.foam").touch()
 
 
-def install_case(tmp: Path, out: Path, report) -> FluidCase:
-    """Move a case completed in ``tmp`` to ``out`` (replacing it) and open it."""
-    if out.exists():
-        shutil.rmtree(out)
-    tmp.rename(out)
+def opened_case(out: Path, report) -> FluidCase:
+    """The case just built in ``out``, with the report of its checkMesh."""
     case = FluidCase(out)
     report.log = out / "log.checkMesh"
     case.mesh_report = report

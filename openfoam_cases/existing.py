@@ -13,16 +13,16 @@ from __future__ import annotations
 
 import difflib
 import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from foamlib import FoamCase, FoamFieldFile, FoamFile
 
+from peh_io import atomic_dir
 from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
-from .case_setup import HELD_STILL, BuildError, forces_function, install_case, write_coupling
+from .case_setup import HELD_STILL, BuildError, forces_function, opened_case, write_coupling
 from .checkmesh import check_mesh
 from .foam import run_utility
 from .lumped_point import LumpedAxis, lumped_locations
@@ -168,8 +168,7 @@ def build_existing(
     if problems:
         raise BuildError("cannot couple this case:\n  " + "\n  ".join(problems))
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-    try:
+    with atomic_dir(out) as tmp:  # a failed build leaves nothing, nor half a case
         say(f"copying {src}")
         shutil.copytree(
             src,
@@ -227,7 +226,4 @@ def build_existing(
         ).write(tmp / MANIFEST_NAME)
         if out.exists() and not overwrite:
             raise BuildError(f"{out}: exists (use --overwrite to replace it)")
-        return install_case(tmp, out, report)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    return opened_case(out, report)

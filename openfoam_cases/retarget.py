@@ -13,6 +13,8 @@ from pathlib import Path
 
 from foamlib import FoamFieldFile, FoamFile
 
+from peh_io import write_json
+
 from .case import MANIFEST_NAME, Manifest
 
 __all__ = ["retarget_condition"]
@@ -46,4 +48,4 @@ def retarget_condition(
                 functions[name]["rhoInf"] = float(density)
     data = json.loads((case / MANIFEST_NAME).read_text())
     data.update(inlet_velocity=inlet_velocity, density=density, viscosity=viscosity)
-    (case / MANIFEST_NAME).write_text(json.dumps(data, indent=2) + "\n")
+    write_json(case / MANIFEST_NAME, data)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from peh_io import atomic_dir
 from peh_scene import Scene, stored_scene
 
 from ..model import BeamModel
@@ -112,10 +113,8 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
 
     shutil.rmtree(case_dir, ignore_errors=True)
     shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
-    tmp = out_dir / "fluid.partial"
-    shutil.rmtree(tmp, ignore_errors=True)
-    shutil.copytree(src_case, tmp, ignore=ignore)
-    tmp.rename(case_dir)
+    with atomic_dir(case_dir) as tmp:  # a copy cut short leaves no case behind
+        shutil.copytree(src_case, tmp, ignore=ignore, dirs_exist_ok=True)
     from foamlib import FoamFile
 
     with FoamFile(case_dir / "system/controlDict") as f:
