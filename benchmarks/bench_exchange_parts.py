@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from rows import write_rows
 
 from openfoam_cases.comms_place import SHM, comms_mode
 from openfoam_cases.exchange import FileExchange
@@ -32,9 +33,6 @@ from openfoam_cases.log_health import LogHealth
 from openfoam_cases.lumped_point import read_forces
 from openfoam_cases.traction import SAMPLER, TractionSampler
 from peh_scene import stored_scene
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rows import write_rows  # noqa: E402
 
 
 def _ms(f, repeat: int) -> float:

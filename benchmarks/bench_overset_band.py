@@ -37,6 +37,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_mesh_motion import mesh_at, written_times
 from foamlib import FoamFieldFile, FoamFile
 
 from openfoam_cases import TravellingWave, build_case, find_shim
@@ -48,9 +49,6 @@ from openfoam_cases.prescribed import run_prescribed
 from openfoam_cases.run import FluidFailed
 from openfoam_cases.shim import build_shim
 from peh_scene import parse_scene
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_mesh_motion import mesh_at, written_times  # noqa: E402
 
 CLAMP, LENGTH = (0.12, 0.3), 0.58  # the paper flag's beam
 OUTER = ("inlet", "outlet", "bottom", "top")  # the channel builder's outer patches

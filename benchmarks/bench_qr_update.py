@@ -49,7 +49,10 @@ def time_qr_maintenance(
     return rows
 
 
-def main() -> None:
+def main(argv=None) -> None:
+    import argparse
+
+    argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0]).parse_args(argv)
     print(
         f"{'n':>6} {'m':>5} {'recompute us':>13} {'insert us':>10} {'delete us':>10} {'ratio':>6}"
     )

@@ -17,13 +17,10 @@ from __future__ import annotations
 import argparse
 import json
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rows import write_rows  # noqa: E402
+from rows import write_rows
 
 _EXEC = re.compile(r"^ExecutionTime = ([0-9.eE+-]+) s", re.M)
 

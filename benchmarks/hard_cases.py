@@ -12,18 +12,14 @@ time.
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from rows import write_rows
+from study_cost import run_row
 
-# tests/ first: its hard_cases module (the stand-in runs) shares this script's name
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from hard_cases import run  # noqa: E402
-from rows import write_rows  # noqa: E402
-from study_cost import run_row  # noqa: E402
+from beam_solver.coupling.stand_in import run
 
 
 def _row(case, out, seconds, **extra):

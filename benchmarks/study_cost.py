@@ -15,16 +15,13 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
+from rows import write_rows
 
 from beam_solver.coupling.restart import checkpoint_files
 from beam_solver.coupling.run_fsi import STOPPED
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from rows import write_rows  # noqa: E402
 
 PARTS = ("seconds_fluid", "seconds_beam", "seconds_exchange", "seconds_accelerator")
 

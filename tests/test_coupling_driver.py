@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-from surrogate_fluid import AddedMassFluid
 
 from beam_solver import BeamModel, DynamicBeam, modes
 from beam_solver.coupling import (
@@ -13,6 +12,7 @@ from beam_solver.coupling import (
     CouplingError,
     InterfaceMap,
 )
+from beam_solver.coupling.stand_in import AddedMassFluid
 from beam_solver.loads import SceneLoads
 
 RATIO = 5.0  # added mass / beam mass, as for the paper's flag (rho_f L / rhoA)

@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from hard_cases import run
+
+from beam_solver.coupling.stand_in import run
 
 # the paper's bimorph by hand (sec. 4.1): theta = e31 b (hS + hP), C_p = 2 b eps33 L / hP
 THETA = -12.54 * 1.0 * (3.0e-4 + 1.0e-4)

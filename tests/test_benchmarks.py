@@ -1,0 +1,35 @@
+"""Each benchmark script imports the package as a user would and answers --help; the
+accuracy table's Richardson step against a series of known order."""
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPTS = sorted(p for p in (ROOT / "benchmarks").glob("*.py")
+                 if "__main__" in p.read_text())  # fmt: skip
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[p.stem for p in SCRIPTS])
+def test_benchmark_script_answers_help(script):
+    run = subprocess.run([sys.executable, str(script), "--help"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert "usage:" in run.stdout
+
+
+def test_richardson_recovers_a_known_order_and_limit():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from accuracy import RATIO, richardson
+
+    h = [1.0, 1 / RATIO, 1 / RATIO**2]  # coarse, medium, fine
+    q = [10.0 + 3.0 * x**2 for x in h]
+    value, order = richardson(q)
+    assert order == pytest.approx(2.0, rel=1e-9)
+    assert value == pytest.approx(10.0, rel=1e-9)
+    assert richardson([10.0, 11.0, 10.5]) is None  # oscillating: no clean order
+    assert richardson([10.0, 10.5, 11.2]) is None  # the differences grow: diverging
+    assert math.isclose(richardson([12.0, 11.0, 10.5])[1], 2.0)
