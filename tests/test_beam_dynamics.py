@@ -179,3 +179,44 @@ def test_a_state_only_its_inertia_holds_takes_the_moment_with_that_inertia():
     err = np.linalg.norm((f1 + held - f0 - change)[3:]) / np.linalg.norm(change[3:])
     assert err < 1e-6
     assert 1e-4 < abs(st.d[-1] - s["d"][-1]) < 5e-3  # the tip turned by about a milliradian
+
+
+@pytest.mark.parametrize("rho_inf", [0.8, 1.0])
+def test_geometrically_exact_dynamics_with_the_circuit_converge_at_second_order(scene, rho_inf):
+    """The geometrically exact beam with its two-way circuit (the voltage's moment acts
+    back), released from a mode-1 shape (tip 0.02 m, 0.05 rad at the tip) at a load where
+    R C_p w1 is about 1: displacement and voltage at t = 1.25 T converge at second order
+    in the step, against a run at 8 times the finest step. (From 0.1 m of tip, 0.24 rad,
+    the order falls to 1.6 at 256 steps a period, with or without the circuit: the
+    nonlinearity feeds the stiff modes, which a fine step resolves and a coarse one damps.)"""
+    from beam_solver.initial import initial_displacement
+
+    base = scene(beam={"elements": 12}, circuit={"electrode": [0.12, 0.7], "resistance": 1.0})
+    model = BeamModel(base)
+    w1 = 2 * np.pi * modes(model, 1).frequencies_hz[0]
+    c_p = model.electrode.C_p
+    sc = scene(beam={"elements": 12},
+               circuit={"electrode": [0.12, 0.7], "resistance": 1.0 / (w1 * c_p),
+                        "coupling": "two_way"})  # fmt: skip
+    model = BeamModel(sc)
+    period = 2 * np.pi / w1
+    d0 = initial_displacement(model, Initial(mode=1, tip_displacement=0.02))
+    zero = np.zeros(model.n_dofs)
+
+    def run(steps_per_period):
+        dyn = DynamicBeam(model, rho_inf, tolerance=1e-10, max_iterations=50)
+        dyn.start(0.0, d0, zero, zero)
+        for _ in range(5 * steps_per_period // 4):
+            dyn.advance(period / steps_per_period, zero)
+        return dyn.state
+
+    ref = run(2048)
+    assert abs(d0[-1]) > 0.04 and abs(ref.phi) > 0.1  # a finite rotation, a live circuit
+    err_d, err_phi = [], []
+    for n in (64, 128, 256):
+        st = run(n)
+        err_d.append(np.linalg.norm(st.d - ref.d) / np.linalg.norm(d0))
+        err_phi.append(abs(st.phi - ref.phi) / abs(ref.phi))
+    for errors in (err_d, err_phi):
+        orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+        assert np.all((orders > 1.7) & (orders < 2.3)), (err_d, err_phi, orders)
