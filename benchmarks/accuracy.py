@@ -5,7 +5,9 @@ available, and what each run cost.
 
 Runs are the conditions of ``config/accuracy.yaml``: ``<branch>_<level>`` (mesh levels at
 their own step), ``<branch>_<level>_dt2`` / ``_dth`` (the level's step doubled / halved),
-and ``<branch>_<lever>`` (one parameter changed on the coarse limit cycle). For every
+``<branch>_<level>_cont`` (the level's limit cycle warm-started with nothing changed:
+the control) and ``<branch>_<lever>`` (one parameter changed on the coarse limit cycle).
+For every
 run: frequency, tip amplitude, the full-coverage peak voltage, the ACC range and its
 voltage in both studies, steps, wall time and core-seconds per simulated period, and
 with ``--mesh`` the worst mesh quality of every written time (checkMesh).
@@ -13,7 +15,8 @@ with ``--mesh`` the worst mesh quality of every written time (checkMesh).
 Errors, per branch: a mesh level against the finest level run, or against a Richardson
 extrapolation when three consecutive levels converge monotonically with an observed
 order between 0.5 and 4 (the record says which and the order); a step or lever against
-the run it was changed from (its ``warm_start_from``, else the coarse level). Writes
+the control of its source (what the continuation alone moves), else the run it was
+changed from. Writes
 <out>_runs.{json,csv}, <out>_runs.md (the table) and <out>_pareto.png.
 """
 
@@ -47,6 +50,8 @@ def _kind(rest: str) -> tuple[str, str | None]:
     ("lever", None) for anything else."""
     if rest in LEVELS:
         return "level", rest
+    if rest.endswith("_cont") and rest[: -len("_cont")] in LEVELS:
+        return "control", rest[: -len("_cont")]
     base, _, tail = rest.rpartition("_")
     if base in LEVELS and tail in ("dt2", "dth"):
         return "step", base
@@ -123,9 +128,12 @@ def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
     by_name = {r["condition"]: r for r in rows}
     for r in rows:
         base = None
-        if r["kind"] != "level":
+        if r["kind"] not in ("level", "control"):
+            # a warm-started run against the same warm start with nothing changed (the
+            # control: what the continuation alone moves), else against its source
             src = r.get("warm_start_from")
-            base = by_name.get(src) or by_name.get(f"{r['branch']}_coarse")
+            control = by_name.get(f"{src}_cont") if src and src != "rest" else None
+            base = control or by_name.get(src) or by_name.get(f"{r['branch']}_coarse")
             r["compared_with"] = base["condition"] if base else None
         for q in QUANTITIES:
             if r.get(q) is None:

@@ -9,6 +9,7 @@
 #   snakemake --configfile config/accuracy.yaml --cores 2
 results: results
 name: accuracy
+report: accuracy_report.md
 scene: config/scenes/paper_flag.yaml
 set:
   circuit.coupling: one_way
@@ -40,7 +41,10 @@ conditions:
   f_medium_dth: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 1.0e-4}
   f_fine: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   f_finer: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
-  # fast branch, one parameter at a time on the coarse limit cycle
+  # fast branch, one parameter at a time on the coarse limit cycle, against the control:
+  # the same warm start with nothing changed (what the continuation alone moves: 0.9 % in
+  # voltage over 4 periods of the 0.5 % limit-cycle test)
+  f_coarse_cont: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   f_outer1e-5: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.outer_tolerance: 1.0e-5}
   f_outer1e-3: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.outer_tolerance: 1.0e-3}
   f_ptol1e-8: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.pressure_tolerance: 1.0e-8,
@@ -58,6 +62,7 @@ conditions:
   f_beam232: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, beam.elements: 232}
   # slow branch: the mesh levels from rest, the coarse step halved and doubled
   s_coarse: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
+  s_coarse_cont: {fluid.inlet_velocity: 12.1, fluid.density: 18.7}
   s_coarse_dt2: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, fluid.dt: 1.25e-3}
   s_coarse_dth: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, fluid.dt: 3.125e-4}
   s_medium: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
@@ -73,9 +78,12 @@ levels:
 time_step_scale:
   # the default study's slow-branch step (6.25e-4 s on the coarse level)
   s_coarse: 1.5625
+  s_coarse_cont: 1.5625
   s_medium: 1.5625
   s_fine: 1.5625
 warm_start_from:
+  f_coarse_cont: f_coarse
+  s_coarse_cont: s_coarse
   f_coarse_dt2: f_coarse
   f_coarse_dth: f_coarse
   f_medium_dt2: f_medium

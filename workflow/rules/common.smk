@@ -213,14 +213,20 @@ def two_way_tables(wildcards):
     ]
 
 
+#: the study's readable report (results/report.md unless the config names another)
+REPORT = f"{RESULTS}/{config.get('report', 'report.md')}"
+#: the accuracy study's records, when they exist: its section of the report
+ACCURACY_RECORD = Path(workflow.basedir) / "benchmarks/measured/accuracy_runs.json"
+
 REPORT_ARGS = (
-    f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} "
+    f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} --out {REPORT} "
+    f"--accuracy {ACCURACY_RECORD} --level {config['accuracy']} "
     f"--conditions {' '.join(CONDITIONS)} --kinds {' '.join(RUN_KIND.values())}"
 )
 
 
 def final_targets():
-    return [f"{RESULTS}/report.md"]
+    return [REPORT]
 
 
 wildcard_constraints:

@@ -95,7 +95,7 @@ rule report:
         robust=f"{STUDY_DIR}/robust.csv",
         figures=expand(f"{COND_DIR}/figures/psi.png", condition=CONDITIONS),
     output:
-        f"{RESULTS}/report.md",
+        REPORT,
     params:
         script=f"{workflow.basedir}/workflow/scripts/report_md.py",
         args=REPORT_ARGS,

@@ -23,6 +23,11 @@ properties:
   scene:
     type: string
     description: base scene YAML (relative to the workflow folder)
+  report:
+    type: string
+    description: the readable report's file name in the results folder
+    pattern: "^[A-Za-z0-9_.-]+\\.md$"
+    default: report.md
   set:
     $ref: "#/definitions/overrides"
     description: overrides applied to every condition

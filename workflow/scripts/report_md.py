@@ -13,7 +13,7 @@ import csv
 import json
 from pathlib import Path
 
-from peh_io import write_text
+from peh_io import write_bytes, write_text
 
 
 def fmt(v, spec=".4g"):
@@ -65,6 +65,53 @@ def failure(logs, study_dir, cond):
     return "not run"
 
 
+def level_error(accuracy, level):
+    """One line per branch: the accuracy study's errors of this level's runs."""
+    lines = []
+    for r in accuracy:
+        if r.get("kind") == "level" and r.get("level") == level:
+            errs = [r.get(f"{q}_error_percent") for q in ("frequency_hz", "tip_amplitude_m",
+                                                          "voltage_peak_V")]  # fmt: skip
+            if all(e is not None for e in errs):
+                lines.append(
+                    f"{r['condition']}: frequency {errs[0]:+.1f} %, tip amplitude "
+                    f"{errs[1]:+.1f} %, full-coverage voltage {errs[2]:+.1f} %"
+                )
+    return lines
+
+
+def accuracy_section(accuracy, record, results, level):
+    """The accuracy study's figure and table, from its record (glue: the numbers are
+    benchmarks/accuracy.py's)."""
+    figure = record.with_name("accuracy_pareto.png")
+    L = ["## Accuracy", ""]
+    if level:
+        errs = level_error(accuracy, level)
+        L += [f"Expected error of this study's level (`{level}`), from the accuracy study "
+              "(`config/accuracy.yaml`) against its reference level: "
+              + ("; ".join(errs) if errs else "not measured yet") + ".", ""]  # fmt: skip
+    if figure.exists():
+        write_bytes(results / figure.name, figure.read_bytes())
+        L += [f"![accuracy against cost]({figure.name})", "",
+              "*Each point one run of the accuracy study: its error (mesh levels, against "
+              "the finest level or a Richardson value) or its change (a step or lever, "
+              "against the same warm start with nothing changed) against its cost in "
+              "core-seconds per simulated period; the line is the Pareto front of the "
+              "mesh levels, red the default level; circles the fast branch, squares the "
+              "slow one.*", ""]  # fmt: skip
+    body = []
+    for r in accuracy:
+        key = "error" if r.get("kind") == "level" else "change"
+        cells = [fmt(r.get(f"{q}_{key}_percent"), "+.2f") for q in
+                 ("frequency_hz", "tip_amplitude_m", "voltage_peak_V", "tip_acc_V")]  # fmt: skip
+        body.append([r["condition"], r.get("kind", ""), fmt(r.get("frequency_hz"), ".3f"),
+                     fmt(r.get("tip_amplitude_m"), ".4f"), fmt(r.get("voltage_peak_V"), ".2f"),
+                     *cells, fmt(r.get("core_s_per_period"), ".0f")])  # fmt: skip
+    L += table(["run", "kind", "f (Hz)", "tip amp. (m)", "V full", "f %", "tip %", "V full %",
+                "V ACC %", "core-s / period"], body)  # fmt: skip
+    return L
+
+
 def cost_rows(study_dir, conditions, kinds):
     rows = []
     for cond in conditions:
@@ -108,6 +155,11 @@ def main():
         "--kinds", nargs="+", required=True, help="each condition's run folder: fsi or beam"
     )
     ap.add_argument("--logs", default="logs")
+    ap.add_argument("--out", default=None, help="the report (default RESULTS/report.md)")
+    ap.add_argument("--level", default=None, help="the study's accuracy level")
+    ap.add_argument(
+        "--accuracy", default=None, help="the accuracy study's record (accuracy_runs.json)"
+    )
     ap.add_argument(
         "--incomplete",
         action="store_true",
@@ -117,7 +169,13 @@ def main():
     results = Path(args.results)
     study_dir = results / args.name
     logs = Path(args.logs) / args.name
-    out = results / "report.md"
+    out = Path(args.out) if args.out else results / "report.md"
+    incomplete = out.with_name(out.stem + ".incomplete.md")
+    accuracy = (
+        json.loads(Path(args.accuracy).read_text())
+        if args.accuracy and Path(args.accuracy).exists()
+        else None
+    )
     done = [
         c
         for c in args.conditions
@@ -237,11 +295,13 @@ def main():
             ["condition", "reason (end of its log)"],
             [[c, failure(logs, study_dir, c).replace("|", "/")] for c in failed],
         )
+    if accuracy is not None:
+        L += accuracy_section(accuracy, Path(args.accuracy), results, args.level)
     if args.incomplete:
         # not the workflow's target: a rerun must still see the report as missing
-        out = results / "report.incomplete.md"
+        out = incomplete
     else:
-        (results / "report.incomplete.md").unlink(missing_ok=True)
+        incomplete.unlink(missing_ok=True)
     write_text(out, "\n".join(L) + "\n")
     print(f"wrote {out}")
 
