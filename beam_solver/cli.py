@@ -119,16 +119,19 @@ def _unsettled_message(summary: dict, scene) -> tuple[str, int]:
         )
     cap = summary["stopped"]
     t = summary["end_time"]
-    setting = {
-        "time.span": f"time.span = {scene.time.span:g} s",
-        "time.end": f"time.end = {scene.time.end:g} s",
-    }.get(cap, cap)
+    setting = (
+        f"time.span = {scene.time.span:g} s"
+        if cap == "time.span"
+        else f"time.end = {scene.time.end:g} s"
+    )
     remedy = {
         "growing": f"still growing: raise {cap} and run the same command again (it resumes)",
         "irregular": f"the motion beats (a start pulse dying out, or a change of flutter "
         f"branch after a warm start): raise {cap} and run the same command again (it "
         "resumes), or start from rest instead of from a neighbour's limit cycle",
         "too short": f"too few periods to judge: raise {cap} and run the same command again",
+        "limit cycle": f"the tip is on its limit cycle but the voltage is not steady yet (a "
+        f"circuit slower than the flag): raise {cap} and run the same command again",
     }.get(kind, f"raise {cap} and run the same command again (it resumes)")
     return (
         f"no limit cycle when {setting} ended the run at t = {t:g} s ({reason}); {remedy}. "

@@ -78,6 +78,8 @@ def run_rows(study_dir: Path, mesh: bool) -> list[dict]:
             row["wall_per_period_s"] = row["wall_of_steps_s"] / periods
             if "job_cpu_s" in row:
                 row["core_s_per_period"] = row["job_cpu_s"] / periods
+        summary = cond / "fsi/summary.json"
+        row["cells"] = json.loads(summary.read_text()).get("cells") if summary.exists() else None
         scene = json.loads((cond / "scene.json").read_text())
         row.update(cells_along_beam=scene["fluid"].get("cells_along_beam"),
                    mesh=scene["fluid"]["mesh"], dt_s=scene["fluid"]["dt"])  # fmt: skip
@@ -175,7 +177,7 @@ def table(rows: list[dict]) -> str:
         cost = r.get("core_s_per_period")
         mesh = r.get("max_non_orthogonality")
         lines.append(
-            f"| {r['condition']} | {r['kind']} | {r.get('mesh')} | {r['dt_s']:.3g} | "
+            f"| {r['condition']} | {r['kind']} | {r.get('cells')} | {r['dt_s']:.3g} | "
             f"{r['frequency_hz']:.3f} | {r['tip_amplitude_m']:.4f} | "
             f"{r.get('voltage_peak_V') or float('nan'):.2f} | {acc(r, 'tip')} | "
             f"{acc(r, 'length')} | {errs} | {'-' if cost is None else f'{cost:.0f}'} | "

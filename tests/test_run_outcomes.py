@@ -96,3 +96,23 @@ def test_the_incomplete_report_links_the_history_of_a_run_that_did_not_settle(tm
     said = report_md.failure(tmp_path / "logs/flag", tmp_path / "results/flag", "v8p5")
     assert "time.span" in said
     assert "(flag/v8p5/fsi/unsettled.png)" in said and "(flag/v8p5/fsi/unsettled.npz)" in said
+
+
+@pytest.mark.parametrize("span, stopped, named", [(None, "time.end", "time.end = 10 s"),
+                                                  (1.6, "time.span", "time.span = 1.6 s")])  # fmt: skip
+def test_the_message_names_the_cap_that_ended_the_run(span, stopped, named):
+    from types import SimpleNamespace
+
+    from beam_solver.cli import _unsettled_message
+
+    scene = SimpleNamespace(time=SimpleNamespace(span=span, end=10.0))
+    summary = {"stopped": stopped, "end_time": 1.6,
+               "outcome": {"kind": "growing", "reason": "growing: +2.0 % a period"}}  # fmt: skip
+    message, code = _unsettled_message(summary, scene)
+    assert named in message and f"raise {stopped}" in message and code == 3
+    decaying = {
+        **summary,
+        "outcome": {"kind": "decaying", "reason": "decaying", "rate_per_s": -3.0},
+    }
+    message, code = _unsettled_message(decaying, scene)
+    assert message.startswith("no flutter") and code == 0

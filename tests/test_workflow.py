@@ -366,3 +366,30 @@ def test_snakemake_lint_is_clean(name, tmp_path):
     proc = _snakemake("--lint", "--configfile", str(ROOT / "config" / name), cwd=tmp_path)
     out = proc.stdout + proc.stderr
     assert proc.returncode == 0 and "Congratulations" in out, out[-3000:]
+
+
+@needs_openfoam
+def test_the_reduced_accuracy_study_runs_and_gives_the_coarse_levels_error(tmp_path):
+    """config/accuracy_smoke.yaml (two levels of one condition) through the workflow, then
+    benchmarks/accuracy.py: each level's figures, the coarse level's error against the
+    medium one, the Pareto figure; the report is the config's own."""
+    cfg = ROOT / "config/accuracy_smoke.yaml"
+    run = _snakemake("--configfile", str(cfg), "--cores", "2", cwd=tmp_path)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert (tmp_path / "results/accuracy_smoke_report.md").exists()
+    assert not (tmp_path / "results/report.md").exists()
+    out = tmp_path / "acc"
+    table = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks/accuracy.py"),
+         str(tmp_path / "results/accuracy_smoke"), "--out", str(out)],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert table.returncode == 0, table.stderr[-2000:]
+    rows = {r["condition"]: r for r in json.loads((tmp_path / "acc_runs.json").read_text())}
+    assert set(rows) == {"s_coarse", "s_medium"}
+    assert rows["s_medium"]["cells"] > rows["s_coarse"]["cells"]
+    err = rows["s_coarse"]["frequency_hz_error_percent"]
+    expected = 100 * (rows["s_coarse"]["frequency_hz"] / rows["s_medium"]["frequency_hz"] - 1)
+    assert err == pytest.approx(expected)
+    assert "tip_acc_V_error_percent" in rows["s_coarse"]
+    assert (tmp_path / "acc_pareto.png").stat().st_size > 10_000
