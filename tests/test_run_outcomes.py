@@ -98,8 +98,10 @@ def test_the_incomplete_report_links_the_history_of_a_run_that_did_not_settle(tm
     assert "(flag/v8p5/fsi/unsettled.png)" in said and "(flag/v8p5/fsi/unsettled.npz)" in said
 
 
-@pytest.mark.parametrize("span, stopped, named", [(None, "time.end", "time.end = 10 s"),
-                                                  (1.6, "time.span", "time.span = 1.6 s")])  # fmt: skip
+@pytest.mark.parametrize(
+    "span, stopped, named",
+    [(None, "time.end", "time.end = 10 s"), (1.6, "time.span", "time.span = 1.6 s")],
+)
 def test_the_message_names_the_cap_that_ended_the_run(span, stopped, named):
     from types import SimpleNamespace
 
