@@ -114,27 +114,30 @@ def test_time_step_convergence_is_second_order(scene, rho_inf):
     assert np.all((orders > 1.8) & (orders < 2.2)), (errors, orders)
 
 
-def test_a_large_electrode_moment_is_balanced_on_a_limit_cycle_state():
-    """The study's two-way confirmation of 15 m/s: the ACC range [0.53, 0.7] m switched on
-    at 63.9 V on the condition's limit-cycle state (tip rotation 0.8 rad, saved from the
-    run at t = 0.7 s). Newton from that state in one go stalled (residual 1.04 N); the
-    moment is balanced, and the state it gives holds f(d) = f(d0) + theta phi0 b."""
+def _flag_on_a_limit_cycle(electrode, dt, state):
+    """The paper flag's beam with a two-way electrode, and a saved limit-cycle state of
+    the coupled study (tests/data): (model, state, beam)."""
     from pathlib import Path
 
     import yaml
 
-    from beam_solver.dynamics import DynamicBeam
-    from beam_solver.model import BeamModel
     from peh_scene import parse_scene
 
     root = Path(__file__).resolve().parents[1]
     data = yaml.safe_load((root / "config/scenes/paper_flag.yaml").read_text())
     data.pop("fluid"), data.pop("coupling")
-    data["loads"], data["time"] = {}, {"end": 0.1, "dt": 4e-4}
-    data["circuit"].update(electrode=[0.53, 0.7], coupling="two_way")
+    data["loads"], data["time"] = {}, {"end": 0.1, "dt": dt}
+    data["circuit"].update(electrode=electrode, coupling="two_way")
     model = BeamModel(parse_scene(data))
-    s = np.load(Path(__file__).parent / "data/flag_v15p0_lco_state.npz")
-    beam = DynamicBeam(model, 0.8, 1e-8, 25)
+    return model, np.load(Path(__file__).parent / "data" / state), DynamicBeam(model, 0.8, 1e-8, 25)
+
+
+def test_a_large_electrode_moment_is_balanced_on_a_limit_cycle_state():
+    """The study's two-way confirmation of 15 m/s: the ACC range [0.53, 0.7] m switched on
+    at 63.9 V on the condition's limit-cycle state (tip rotation 0.8 rad, saved from the
+    run at t = 0.7 s). Newton from that state in one go stalled (residual 1.04 N); the
+    moment is balanced, and the state it gives holds f(d) = f(d0) + theta phi0 b."""
+    model, s, beam = _flag_on_a_limit_cycle([0.53, 0.7], 4e-4, "flag_v15p0_lco_state.npz")
     phi0 = 63.86
     st = beam.start(float(s["t"]), s["d"], s["v"], s["g"], phi0)
     el = model.electrode
@@ -151,22 +154,9 @@ def test_a_state_only_its_inertia_holds_takes_the_moment_with_that_inertia():
     force is past what the static flag carries, so the static balance of a new electrode's
     moment diverges; the balance with the inertia of 1e-5 s takes it instead, locally (a
     milliradian at the tip) and exactly: f(d) + M (d - d0) / h^2 = f(d0) + theta phi b."""
-    from pathlib import Path
-
-    import yaml
-
     from beam_solver.dynamics import BALANCE_INTERVAL
-    from beam_solver.model import BeamModel
-    from peh_scene import parse_scene
 
-    root = Path(__file__).resolve().parents[1]
-    data = yaml.safe_load((root / "config/scenes/paper_flag.yaml").read_text())
-    data.pop("fluid"), data.pop("coupling")
-    data["loads"], data["time"] = {}, {"end": 0.1, "dt": 6.25e-4}
-    data["circuit"].update(electrode=[0.49, 0.7], coupling="two_way")
-    model = BeamModel(parse_scene(data))
-    s = np.load(Path(__file__).parent / "data/flag_v12p1_lco_state.npz")
-    beam = DynamicBeam(model, 0.8, 1e-8, 25)
+    model, s, beam = _flag_on_a_limit_cycle([0.49, 0.7], 6.25e-4, "flag_v12p1_lco_state.npz")
     phi0 = 67.6  # the one-way voltage of [0.49, 0.70] m there
     change = beam._theta * phi0 * beam._b
     f0, _ = model.internal(s["d"], with_tangent=False)
