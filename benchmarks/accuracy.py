@@ -202,9 +202,12 @@ def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None
             pts = []
             for r in rows:
                 key = f"{q}_error_percent" if r["kind"] == "level" else f"{q}_change_percent"
-                if r["branch"] != branch or r.get(key) is None or not r.get("core_s_per_period"):
+                if r["branch"] != branch or not r.get("core_s_per_period"):
                     continue
-                err = max(abs(r[key]), 1e-3)
+                if r.get(key) is None and not (r["kind"] == "level" and r.get(q) is not None):
+                    continue
+                # a reference level (no error of its own) sits on the floor of the axis
+                err = max(abs(r[key]), 1e-3) if r.get(key) is not None else 1e-3
                 pts.append((r["core_s_per_period"], err, r))
                 ax.scatter(r["core_s_per_period"], err, marker=marker,
                            color="C3" if r["kind"] == "level" and r["level"] == default
@@ -225,9 +228,10 @@ def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None
         ax.set_ylabel("|error| or |change| (%)")
         ax.set_title(LABELS[q], fontsize=10)
         ax.grid(alpha=0.3, which="both")
-    fig.suptitle("Accuracy against cost: mesh levels (blue, the default level red, the "
-                 "Pareto front a line), steps and levers (grey); circles fast branch, "
-                 "squares slow", fontsize=9)  # fmt: skip
+    fig.suptitle("Accuracy against cost: mesh levels (blue; the default level red, the "
+                 "reference level on the axis floor, the Pareto front a line),\nsteps and "
+                 "levers against their control (grey); circles the fast branch, squares "
+                 "the slow one", fontsize=9)  # fmt: skip
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

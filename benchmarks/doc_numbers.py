@@ -138,7 +138,35 @@ def step_end() -> str:
     return "\n".join(lines)
 
 
+def accuracy_table() -> str:
+    from accuracy import table  # the accuracy study's own table, from its record
+
+    return table(_load("accuracy_runs.json"))
+
+
+def accuracy_summary() -> str:
+    rows = {r["condition"]: r for r in _load("accuracy_runs.json")}
+    lines = []
+    for branch, name in (("f", "fast branch (15 m/s)"), ("s", "slow branch (12.1 m/s)")):
+        coarse = rows.get(f"{branch}_coarse")
+        if coarse is None or coarse.get("voltage_peak_V_error_percent") is None:
+            continue
+        ref = max((r for r in rows.values() if r["branch"] == branch and r["kind"] == "level"),
+                  key=lambda r: r["cells"])  # fmt: skip
+        lines.append(
+            f"- {name}: the coarse level against {ref['condition']} ({ref['cells']} cells): "
+            f"frequency {coarse['frequency_hz_error_percent']:+.1f} %, tip amplitude "
+            f"{coarse['tip_amplitude_m_error_percent']:+.1f} %, full-coverage voltage "
+            f"{coarse['voltage_peak_V_error_percent']:+.1f} %, at "
+            f"{coarse['core_s_per_period']:.0f} against {ref['core_s_per_period']:.0f} "
+            "core-seconds per simulated period."
+        )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "accuracy_summary": accuracy_summary,
+    "accuracy_table": accuracy_table,
     "step_end": step_end,
     "study_rankings": study_rankings,
     "study_summary": study_summary,
