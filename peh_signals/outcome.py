@@ -96,10 +96,19 @@ def classify_motion(t, y, *, rtol: float = 0.02, min_periods: int = 4) -> Outcom
     start, length, amp = period_amplitudes(t, y)
     swing = float(np.ptp(y))
     if amp.size < min_periods + 1:
-        tail = float(np.ptp(y[y.size - max(y.size // 10, 2) :]))
-        if swing > 0.0 and tail < 1e-3 * swing:
-            return Outcome(DECAYING, None, None, tail / 2, None, int(amp.size),
-                           "the motion died out")  # fmt: skip
+        # died out: it oscillated (a whole period at least), and since its last upward
+        # crossing, for two of its periods or a third of the record, it has stayed within
+        # a thousandth of its largest swing (a window too short to hold a period proves
+        # nothing: 40 ms of a 10 Hz flag after its pulse is no decay)
+        if amp.size >= 1 and swing > 0.0:
+            quiet = t >= start[-1] + length[-1]
+            mean_period = float(np.mean(length))
+            needed = min(2.0 * mean_period, (t[-1] - t[0]) / 3.0)
+            if t[-1] - (start[-1] + length[-1]) >= needed:
+                tail = float(np.ptp(y[quiet]))
+                if tail < 1e-3 * swing:
+                    return Outcome(DECAYING, None, None, tail / 2, mean_period, int(amp.size),
+                                   "the motion died out")  # fmt: skip
         return Outcome(
             TOO_SHORT, None, None, None, None, int(amp.size),
             f"{amp.size} whole periods, fewer than the {min_periods + 1} needed to judge",

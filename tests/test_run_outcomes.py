@@ -38,12 +38,12 @@ def test_a_motion_that_dies_away_is_no_flutter(tmp_path):
     """No base excitation, a short pulse, a damped flag in a slow flow: the run ends once
     the decay is clear, well before its cap, and says so."""
     run = _fsi(tmp_path / "nf", "loads.base_acceleration=null",
-               "loads.pulse={force: 0.05, start: 0.0, duration: 0.1}", "time.end=4")  # fmt: skip
+               "loads.pulse={force: 0.05, start: 0.0, duration: 0.1}", "time.end=8")  # fmt: skip
     assert run.returncode == 0, run.stderr
     assert "no flutter at this condition" in run.stderr
     summary = json.loads((tmp_path / "nf/summary.json").read_text())
     assert summary["stopped"] == "no flutter"
-    assert summary["end_time"] < 3.0  # ended on the decay, not at time.end
+    assert summary["end_time"] < 6.0  # ended on the decay, not at time.end
     assert summary["outcome"]["kind"] == "decaying"
     assert "ended: no flutter" in run.stdout
     assert "no flutter" in _status(tmp_path / "nf")

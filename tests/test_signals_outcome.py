@@ -35,7 +35,8 @@ def test_a_beating_motion_is_irregular():
 
 
 def test_a_pulse_that_died_out_is_no_flutter():
-    y = np.where(T < 0.05, np.sin(2 * np.pi * F * T), 0.0) * np.exp(-40 * T)
+    # three periods of motion, then stillness for more than two periods
+    y = np.where(T < 3 / F, np.sin(2 * np.pi * F * T), 0.0) * np.exp(-5 * T)
     out = classify_motion(T, y)
     assert out.kind == "decaying" and not out.flutters
 
@@ -50,3 +51,15 @@ def test_period_amplitudes_of_a_known_signal():
     np.testing.assert_allclose(length, 1 / F, rtol=1e-4)
     np.testing.assert_allclose(amp, 0.2, rtol=1e-3)
     assert start.size == 15  # 15.6 periods, the first crossing at t = 0
+
+
+def test_a_window_too_short_for_periods_is_not_a_motion_that_died():
+    """40 ms of a 10 Hz oscillation after a pulse (the paper flag at 6 m/s): no period fits
+    in it, so it proves nothing; the same oscillation over 0.4 s, slowly decaying, is a
+    decay with its rate."""
+    t = np.arange(0.1, 0.14, 4e-4)
+    y = 5e-3 * np.exp(-2.0 * t) * np.sin(2 * np.pi * 10 * t)
+    assert classify_motion(t, y).kind == "too short"
+    t = np.arange(0.1, 1.0, 4e-4)
+    out = classify_motion(t, 5e-3 * np.exp(-2.0 * t) * np.sin(2 * np.pi * 10 * t))
+    assert out.kind == "decaying" and out.rate_per_s == pytest.approx(-2.0, rel=0.05)
