@@ -87,6 +87,37 @@ def run_rows(study_dir: Path, mesh: bool) -> list[dict]:
     return rows
 
 
+def two_way_rows(study_dir: Path) -> list[dict]:
+    """Each two-way range run of the study beside the one-way voltage of the same range
+    (the ranking's row): what one-way evaluation leaves out."""
+    import csv
+
+    rows = []
+    for summary in sorted(study_dir.glob("*/ranges/*/*/summary.json")):
+        cond, study, name = summary.parts[-5], summary.parts[-3], summary.parts[-2]
+        s = json.loads(summary.read_text())
+        rng, lco = s.get("range") or {}, s.get("lco") or {}
+        if "same_run_as" in rng or lco.get("voltage_peak_V") is None:
+            continue
+        x1, x2 = json.loads((summary.parent / "scene.json").read_text())["circuit"]["electrode"]
+        rng = {"x1_m": x1, "x2_m": x2}
+        ranking = study_dir / cond / f"acc/{study}/ranking_{study}.csv"
+        if not ranking.exists():
+            continue
+        with open(ranking, newline="") as f:
+            table = list(csv.DictReader(f))
+        one = min(table, key=lambda r: abs(float(r["x1_m"]) - rng["x1_m"])
+                  + abs(float(r["x2_m"]) - rng["x2_m"]))  # fmt: skip
+        one_v = float(one["peak_voltage_V"])
+        rows.append({
+            "condition": cond, "study": study, "range": name, "x1_m": rng["x1_m"],
+            "x2_m": rng["x2_m"], "two_way_V": lco["voltage_peak_V"], "one_way_V": one_v,
+            "two_way_over_one_way_percent": 100.0 * (lco["voltage_peak_V"] / one_v - 1.0),
+            "settled": s.get("stopped") == "limit cycle", "wall_s": s.get("seconds"),
+        })  # fmt: skip
+    return rows
+
+
 def richardson(values: list[float]) -> tuple[float, float] | None:
     """(extrapolated value, observed order) of three levels refined by RATIO, when they
     converge monotonically with an order in [0.5, 4]; else None."""
@@ -247,6 +278,7 @@ def main(argv=None) -> int:
     if not rows:
         ap.exit(1, f"{args.study_dir}: no finished accuracy run (no <branch>_<run>/fsi)\n")
     write_rows(f"{args.out}_runs", rows)
+    write_rows(f"{args.out}_two_way", two_way_rows(args.study_dir))
     Path(f"{args.out}_references.json").write_text(json.dumps(refs, indent=1) + "\n")
     Path(f"{args.out}_runs.md").write_text(table(rows) + "\n")
     pareto_figure(rows, Path(f"{args.out}_pareto.png"))

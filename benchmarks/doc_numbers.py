@@ -164,7 +164,20 @@ def accuracy_summary() -> str:
     return "\n".join(lines)
 
 
+def accuracy_two_way() -> str:
+    lines = ["| condition | study | range (m) | two-way V | one-way V | two-way / one-way | "
+             "settled |", "| --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
+    for r in _load("accuracy_two_way.json"):
+        lines.append(
+            f"| {r['condition']} | {r['study']} | [{r['x1_m']:.3f}, {r['x2_m']:.3f}] | "
+            f"{r['two_way_V']:.2f} | {r['one_way_V']:.2f} | "
+            f"{r['two_way_over_one_way_percent']:+.1f} % | {'yes' if r['settled'] else 'no'} |"
+        )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "accuracy_two_way": accuracy_two_way,
     "accuracy_summary": accuracy_summary,
     "accuracy_table": accuracy_table,
     "step_end": step_end,
