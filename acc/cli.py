@@ -41,6 +41,7 @@ Studies:
 Writes into DIR (atomically; nothing on error):
   ranking_<study>.csv   one row per range: ranks, x1, x2, length, x_mid, coverage,
                         ACC value (1/m), steady peak voltage (V), mean power (W)
+  ranges_<study>.json   the study's ranges by name: acc, best, cNNN (tip), mNNN (length)
   choice_<study>.json   the ACC range, the best ranges, the period and where each
                         circuit constant came from
   ranking_<study>.<fmt> a figure of peak voltage over the ranges
@@ -274,6 +275,7 @@ def _no_flutter(args, opt: RankOptions, record: PsiRecord) -> int:
             f"ranking_{s}.csv": csv_bytes(COLUMNS, []),
             f"choice_{s}.json": json_bytes(choice),
             f"ranking_{s}.{args.figure_format}": figure_bytes(fig, fmt=args.figure_format),
+            f"ranges_{s}.json": json_bytes({}),
         },
     )
     print(f"{s}: no flutter at this condition; wrote " + ", ".join(str(p) for p in paths))
@@ -313,6 +315,7 @@ def _rank(args, opt: RankOptions) -> int:
             f"ranking_{s}.csv": table,
             f"choice_{s}.json": choice,
             f"ranking_{s}.{args.figure_format}": figure,
+            f"ranges_{s}.json": json_bytes(ranking.named_ranges()),
         },
     )
     c = ranking.chosen

@@ -35,6 +35,9 @@ from .params import CircuitConstants
 from .voltage import voltages
 
 __all__ = [
+    "centre_name",
+    "coverage_name",
+    "range_name",
     "STUDIES",
     "COLUMNS",
     "PAPER_X_MID",
@@ -165,6 +168,39 @@ class Ranking:
     def best(self, by: str = "voltage") -> RankedRange:
         key = "rank_voltage" if by == "voltage" else "rank_power"
         return min(self.rows, key=lambda r: getattr(r, key))
+
+    def named_ranges(self) -> dict[str, list[float]]:
+        """The study's ranges by the names its runs go by: ``acc`` (the ACC choice),
+        ``best`` (the best by voltage) and each grid range (:func:`range_name`)."""
+        named = {"acc": [self.chosen.x1, self.chosen.x2]}
+        best = self.best("voltage")
+        named["best"] = [best.x1, best.x2]
+        for r in self.rows:
+            name = range_name(self.study, r)
+            if name is not None:
+                named[name] = [r.x1, r.x2]
+        return named
+
+
+def coverage_name(coverage_percent: float) -> str:
+    """The name of a tip-fixed range by its coverage: c050 for 50 %."""
+    return f"c{round(coverage_percent):03d}"
+
+
+def centre_name(x_mid: float) -> str:
+    """The name of a fixed-length range by its centre: m250 for 0.250 m."""
+    return f"m{round(1000 * x_mid):03d}"
+
+
+def range_name(study: str, r: RankedRange) -> str | None:
+    """A grid range's name in its study (None for the criterion's and baselines' own)."""
+    if r.kind != "study":
+        return None
+    if study == "tip":
+        return coverage_name(r.coverage_percent)
+    if study == "length":
+        return centre_name(r.x_mid)
+    return None
 
 
 def study_candidates(

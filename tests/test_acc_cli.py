@@ -88,6 +88,7 @@ def test_tip_study(tmp_path, capsys):
     assert (tmp_path / "o" / "ranking_tip.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
         "choice_tip.json",
+        "ranges_tip.json",
         "ranking_tip.csv",
         "ranking_tip.png",
     ]
@@ -322,3 +323,18 @@ def test_every_refused_option_is_named_with_its_value(tmp_path, capsys):
     err = capsys.readouterr().err
     for named in ("--rtol", "'2'", "--coverage", "'120'", "--capacitance", "--length", "'inf'"):
         assert named in err, named
+
+
+def test_rank_names_the_studys_ranges_for_the_runs(tmp_path):
+    """ranges_<study>.json holds each grid range by the name its run goes by (the names the
+    workflow mints: acc.rank.coverage_name, centre_name), and acc and best."""
+    from acc.rank import coverage_name
+
+    npz = write_npz(tmp_path / "beam.npz")
+    out = tmp_path / "out"
+    assert main(["rank", str(npz), "--study", "tip", "--out", str(out)]) == 0
+    ranges = json.loads((out / "ranges_tip.json").read_text())
+    choice = json.loads((out / "choice_tip.json").read_text())
+    assert ranges["acc"] == [choice["chosen"]["x1_m"], choice["chosen"]["x2_m"]]
+    x1, x2 = ranges[coverage_name(50)]
+    assert x2 == pytest.approx(0.7) and x2 - x1 == pytest.approx(0.5 * 0.58)

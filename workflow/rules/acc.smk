@@ -12,6 +12,7 @@ checkpoint acc_rank:
     output:
         choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
         table=f"{COND_DIR}/acc/{{study}}/ranking_{{study}}.csv",
+        ranges=f"{COND_DIR}/acc/{{study}}/ranges_{{study}}.json",
         figure=report(
             f"{COND_DIR}/acc/{{study}}/ranking_{{study}}.png",
             caption="../report/ranking.rst",

@@ -8,6 +8,7 @@ from snakemake.utils import validate
 
 validate(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
 
+from acc.rank import centre_name, coverage_name  # noqa: E402 (the names acc gives ranges)
 from peh_scene import SceneError, load_scene  # noqa: E402
 
 RESULTS = config["results"]
@@ -105,8 +106,8 @@ def range_names(condition, study):
         return []
     if two_way(condition):
         fixed = {
-            "tip": [f"c{round(c):03d}" for c in config["coverages"]],
-            "length": [f"m{round(1000 * x):03d}" for x in config["x_mid"]],
+            "tip": [coverage_name(c) for c in config["coverages"]],
+            "length": [centre_name(x) for x in config["x_mid"]],
             "free": [],
         }[study]
         return fixed + ["acc", "best"]

@@ -11,15 +11,13 @@ rule warm_range:
         scene=f"{COND_DIR}/scene.json",
         source=f"{COND_DIR}/fsi/summary.json",
         choice=f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json",
+        ranges=f"{COND_DIR}/acc/{{study}}/ranges_{{study}}.json",
         twin=acc_twin,
     priority: range_priority
     output:
         summary=f"{COND_DIR}/ranges/{{study}}/{{range}}/summary.json",
     params:
         source_dir=lambda wildcards, input: str(Path(input.source).parent),
-        coverages=config["coverages"],
-        x_mid=config["x_mid"],
-        length=config["electrode_length"],
         warm_periods=config["warm_periods"],
     log:
         f"logs/{NAME}/{{condition}}/range_{{study}}_{{range}}.log",

@@ -1,9 +1,9 @@
 """Run one electrode range two-way, warm-started from the condition's limit cycle.
 
-Glue only: the range's ends come from its name (c050: 50 % coverage from the tip;
-m250: centred at 0.250 m; acc / best: the ACC choice and the best one-way range of the
-study; the best range takes the ACC range's run when the two are one), the cap on its
-length from the source run's period; the physics is
+Glue only: the range's ends come from the ranking's named ranges (``python -m acc
+rank`` writes ranges_<study>.json: c050, m250, acc, best; the best range takes the ACC
+range's run when the two are one), the cap on its length from the source run's period;
+the physics is
 ``python -m beam_solver fsi --warm-start``.
 """
 
@@ -12,12 +12,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import yaml
-
 from peh_io import write_json
 
 sm = snakemake  # noqa: F821 (the snakemake object)
-scene = yaml.safe_load(Path(sm.input.scene).read_text())
 source = json.loads(Path(sm.input.source).read_text())
 choice = json.loads(Path(sm.input.choice).read_text())
 name = sm.wildcards.range
@@ -31,19 +28,10 @@ if choice.get("no_flutter"):  # nothing to run: the flag does not flutter, no ra
         "seconds": 0.0})  # fmt: skip
     Path(sm.log[0]).write_text(f"range {name}: no flutter at this condition, nothing to run\n")
     sys.exit(0)
-beam = scene["beam"]
-x0 = beam["clamp"][0]  # the scene's axis is along x (direction 0)
-tip = x0 + beam["length"]
-if name in ("acc", "best"):
-    picked = choice["chosen" if name == "acc" else "best_by_voltage"]
-    x1, x2 = picked["x1_m"], picked["x2_m"]
-elif name.startswith("c"):
-    x1, x2 = tip - float(name[1:]) / 100.0 * beam["length"], tip
-elif name.startswith("m"):
-    mid, half = float(name[1:]) / 1000.0, 0.5 * float(sm.params.length)
-    x1, x2 = max(x0, mid - half), min(tip, mid + half)
-else:
-    sys.exit(f"range '{name}': expected acc, best, cNNN (coverage %) or mNNN (centre, mm)")
+ranges = json.loads(Path(sm.input.ranges).read_text())  # named by python -m acc rank
+if name not in ranges:
+    sys.exit(f"range '{name}': not a range of {sm.input.ranges} ({', '.join(ranges)})")
+x1, x2 = ranges[name]
 if sm.input.twin:  # the ACC choice is this range too: its run confirms both
     summary = json.loads(Path(sm.input.twin[0]).read_text())
     summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2, "same_run_as": "acc"}
