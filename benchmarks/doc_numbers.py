@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 MEASURED = ROOT / "benchmarks/measured"
 DOCUMENTS = ("README.md", "docs/results.md", "docs/fluid-notes.md")
 BLOCK = re.compile(
-    r"(<!-- BEGIN measured:(?P<name>[a-z_]+) -->\n)(?P<body>.*?)(<!-- END measured:(?P=name) -->)",
+    r"(<!-- BEGIN measured:(?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)(<!-- END measured:(?P=name) -->)",
     re.S,
 )
 
@@ -176,7 +176,33 @@ def accuracy_two_way() -> str:
     return "\n".join(lines)
 
 
+def accuracy_linear() -> str:
+    r = _load("accuracy_linear.json")
+    rest, warm = r["from_rest"], r["warm_from_the_geometrically_exact_limit_cycle"]
+    return (
+        f"- The linear beam from rest: stopped after t = {rest['after_t_s']:.3g} s with "
+        f"{rest['tip_rotation_max_rad']:.2f} rad at the tip ({rest['cause']}); switched on at "
+        f"the geometrically exact limit cycle ({warm['tip_rotation_max_rad']:.2f} rad) it "
+        f"stopped in step {warm['step']} ({warm['cause'].split(' (')[0]}). Without the "
+        "geometric stiffening the flag's motion has no limit cycle to settle on."
+    )
+
+
+def outcome_v6() -> str:
+    r = _load("outcome_v6p0.json")
+    o = r["outcome"]
+    return (
+        f"The paper flag at 6 m/s (20 kg/m^3, coarse level, from rest with the 40 N pulse): "
+        f"**{r['stopped']}** at t = {r['end_time_s']:.2f} s, the tip amplitude "
+        f"{100 * o['change_per_period']:+.1f} % a period (rate {o['rate_per_s']:.2f} 1/s, "
+        f"period {o['period_s']:.3f} s), {r['steps']} steps, {r['unconverged_steps']} "
+        f"unconverged, {r['wall_s'] / 60:.1f} min."
+    )
+
+
 BLOCKS = {
+    "accuracy_linear": accuracy_linear,
+    "outcome_v6": outcome_v6,
     "accuracy_two_way": accuracy_two_way,
     "accuracy_summary": accuracy_summary,
     "accuracy_table": accuracy_table,

@@ -55,3 +55,15 @@ def test_readme_is_a_front_door():
     assert heads[0] == "## Two commands (fresh Debian machine, Python 3.10+)"
     assert "    bash .ci/setup && snakemake --cores 2" in lines
     assert '    bash .ci/setup && python3 -m pytest -m "not slow"' in lines
+
+
+def test_every_measured_marker_is_a_block_the_generator_knows():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import doc_numbers
+
+    for doc in DOCS:
+        text = doc.read_text()
+        begins = re.findall(r"<!-- BEGIN measured:([^ ]+) -->", text)
+        found = [m.group("name") for m in doc_numbers.BLOCK.finditer(text)]
+        assert begins == found, (doc.name, begins, found)
+        assert set(found) <= set(doc_numbers.BLOCKS), doc.name
