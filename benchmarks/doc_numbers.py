@@ -23,7 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 MEASURED = ROOT / "benchmarks/measured"
 DOCUMENTS = ("README.md", "docs/results.md", "docs/fluid-notes.md")
 BLOCK = re.compile(
-    r"(<!-- BEGIN measured:(?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)(<!-- END measured:(?P=name) -->)",
+    r"(<!-- BEGIN measured:(?P<name>[a-z0-9_]+) -->\n)(?P<body>.*?)"
+    r"(<!-- END measured:(?P=name) -->)",
     re.S,
 )
 
