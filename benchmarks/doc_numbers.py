@@ -162,6 +162,18 @@ def accuracy_summary() -> str:
             f"{coarse['core_s_per_period']:.0f} against {ref['core_s_per_period']:.0f} "
             "core-seconds per simulated period."
         )
+    meshed = [r for r in rows.values() if r.get("checked_times")]
+    if meshed:
+        bad = [r for r in meshed if int(r["wrongly_oriented_faces"])]
+        lines.append(
+            f"- checkMesh of {sum(int(r['checked_times']) for r in meshed)} written times "
+            f"of {len(meshed)} runs: worst non-orthogonality "
+            f"{_span([r['max_non_orthogonality'] for r in meshed if r not in bad], '.0f')} "
+            "deg with no wrongly oriented face"
+            + "".join(f"; {r['condition']}: {r['max_non_orthogonality']:.0f} deg and "
+                      f"{r['wrongly_oriented_faces']} wrongly oriented faces" for r in bad)
+            + "."
+        )  # fmt: skip
     return "\n".join(lines)
 
 
