@@ -33,6 +33,12 @@ def _load(name: str):
     return json.loads((MEASURED / name).read_text())
 
 
+def _md_table(head, rows) -> str:
+    """A markdown table of a header and rows of cells."""
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    return "\n".join(lines + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows])
+
+
 def _span(values, spec: str) -> str:
     lo, hi = min(values), max(values)
     return (
@@ -127,16 +133,14 @@ def study_rankings() -> str:
 
 
 def step_end() -> str:
-    rows = _load("hard_cases_step_end.json")
-    head = "| run | steps | unconverged | iterations / correctors a step | wall | worst non-orth. |"
-    lines = [head, "| --- | --- | --- | --- | --- | --- |"]
-    for r in rows:
-        lines.append(
-            f"| {r['case']} | {r['steps']} | {r['unconverged_steps']} | "
-            f"{r['iterations_per_step']:.2f} / {r['correctors_per_step']:.2f} | "
-            f"{r['seconds']:.0f} s | {r['max_non_orthogonality']:.1f} deg |"
-        )
-    return "\n".join(lines)
+    head = ("run", "steps", "unconverged", "iterations / correctors a step", "wall",
+            "worst non-orth.")  # fmt: skip
+    return _md_table(head, [
+        (r["case"], r["steps"], r["unconverged_steps"],
+         f"{r['iterations_per_step']:.2f} / {r['correctors_per_step']:.2f}",
+         f"{r['seconds']:.0f} s", f"{r['max_non_orthogonality']:.1f} deg")
+        for r in _load("hard_cases_step_end.json")
+    ])  # fmt: skip
 
 
 def accuracy_table() -> str:
@@ -178,15 +182,14 @@ def accuracy_summary() -> str:
 
 
 def accuracy_two_way() -> str:
-    lines = ["| condition | study | range (m) | two-way V | one-way V | two-way / one-way | "
-             "settled |", "| --- | --- | --- | --- | --- | --- | --- |"]  # fmt: skip
-    for r in _load("accuracy_two_way.json"):
-        lines.append(
-            f"| {r['condition']} | {r['study']} | [{r['x1_m']:.3f}, {r['x2_m']:.3f}] | "
-            f"{r['two_way_V']:.2f} | {r['one_way_V']:.2f} | "
-            f"{r['two_way_over_one_way_percent']:+.1f} % | {'yes' if r['settled'] else 'no'} |"
-        )
-    return "\n".join(lines)
+    head = ("condition", "study", "range (m)", "two-way V", "one-way V", "two-way / one-way",
+            "settled")  # fmt: skip
+    return _md_table(head, [
+        (r["condition"], r["study"], f"[{r['x1_m']:.3f}, {r['x2_m']:.3f}]",
+         f"{r['two_way_V']:.2f}", f"{r['one_way_V']:.2f}",
+         f"{r['two_way_over_one_way_percent']:+.1f} %", "yes" if r["settled"] else "no")
+        for r in _load("accuracy_two_way.json")
+    ])  # fmt: skip
 
 
 def accuracy_linear() -> str:
