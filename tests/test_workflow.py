@@ -270,7 +270,8 @@ def test_smoke_study_runs_end_to_end_with_a_coupled_fluid_job(tmp_path):
     acc, best = choice["chosen"], choice["best_by_voltage"]
     same = (acc["x1_m"], acc["x2_m"]) == (best["x1_m"], best["x2_m"])
     best_run = json.loads((cond / "ranges/tip/best/summary.json").read_text())
-    assert (best_run["range"].get("same_run_as") == "acc") == same
+    assert ((best_run.get("range") or {}).get("same_run_as") == "acc") == same
+    assert best_run["electrode"] == pytest.approx([best["x1_m"], best["x2_m"]])
     assert (cond / "ranges/tip/best/fluid").exists() != same
     report = (tmp_path / "results/report.md").read_text()
     assert "| slow |" in report and "```json" not in report

@@ -190,6 +190,7 @@ def _summary(side: _BeamSide, scene, out_dir, driver, fluid, case, checkpoint, w
         "coupling": driver.summary(),
         "fluid_timings": fluid.timings.as_dict(),
         "cells": case.manifest.cells,
+        "electrode": list(scene.circuit.electrode) if scene.circuit is not None else None,
         "lumped_points": int(side.iface.n),
         "beam_newton_iterations": side.beam.stats.newton_iterations,
         "short_wave_rotation": side.recorder.short_wave_rotation(),

@@ -24,7 +24,12 @@ def one_way_peak(x1, x2):
 rows = []
 for path in sm.input.ranges:
     s = json.loads(Path(path).read_text())
-    r, lco = s["range"], s["lco"]
+    # a range run's name is its folder; its ends are its electrode (the summary the
+    # coupled run wrote), or, for a run that took another's, what it recorded of it
+    ends = s.get("range") or {}
+    x1, x2 = s.get("electrode") or (ends.get("x1_m"), ends.get("x2_m"))
+    r = {"name": Path(path).parent.name, "x1_m": x1, "x2_m": x2}
+    lco = s["lco"]
     if s.get("no_flutter"):
         rows.append({"range": r["name"], "x1_m": None, "x2_m": None, "two_way_peak_V": 0.0,
                      "one_way_peak_V": 0.0, "settled": True, "periods_run": 0.0,

@@ -60,6 +60,3 @@ with open(sm.log[0], "w") as log:
 if rc != 0:
     tail = Path(sm.log[0]).read_text().splitlines()[-25:]
     sys.exit(f"range {name} [{x1:.4g}, {x2:.4g}] m failed; end of {sm.log[0]}:\n" + "\n".join(tail))
-summary = json.loads((run_dir / "summary.json").read_text())
-summary["range"] = {"name": name, "x1_m": x1, "x2_m": x2}
-write_json(run_dir / "summary.json", summary)
