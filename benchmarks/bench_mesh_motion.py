@@ -20,7 +20,6 @@ import argparse
 import csv
 import json
 import platform
-import re
 import shutil
 import sys
 import time
@@ -29,8 +28,8 @@ from pathlib import Path
 import numpy as np
 from foamlib import FoamFile
 
-from openfoam_cases import TravellingWave, build_case, check_mesh, find_shim
-from openfoam_cases.foam import time_directories
+from openfoam_cases import TravellingWave, build_case, find_shim
+from openfoam_cases.mesh_quality import worst_mesh
 from openfoam_cases.prescribed import run_prescribed
 from openfoam_cases.run import FluidFailed
 from openfoam_cases.shim import build_shim
@@ -113,8 +112,6 @@ CANDIDATES: dict[str, dict] = {
     },
 }
 
-_ORIENTED = re.compile(r"(\d+)\s+faces? (?:are )?incorrectly oriented")
-
 
 def configure(case: Path, spec: dict, beam_patches: list[str]) -> None:
     """Motion solver, diffusivity and the outer loop's relative tolerance of a built case
@@ -150,55 +147,6 @@ def log_outer_loop(log: Path, ramp: float) -> dict:
         "mean_outer": float(k.mean()) if k.size else float("nan"),
         "mean_outer_after_ramp": float(after.mean()) if after.size else float("nan"),
         "steps": int(k.size),
-    }
-
-
-def wrongly_oriented(log: Path) -> int:
-    text = log.read_text(errors="replace")
-    return sum(int(m) for m in _ORIENTED.findall(text[text.rfind("Checking geometry...") :]))
-
-
-def mesh_at(case: Path, t: str) -> dict:
-    """checkMesh of one written time: non-orthogonality, skewness, wrongly oriented faces,
-    smallest volume, whether checkMesh passed, and whether the mesh is valid (no wrongly
-    oriented face, non-orthogonality below 80 degrees, positive volumes)."""
-    rep = check_mesh(case, t)
-    oriented = wrongly_oriented(rep.log)
-    return {
-        "max_non_orthogonality": rep.max_non_orthogonality,
-        "max_skewness": rep.max_skewness,
-        "wrongly_oriented_faces": oriented,
-        "min_volume": float(rep.min_volume),
-        "checkmesh_ok": bool(rep.ok),
-        "mesh_valid": bool(
-            oriented == 0 and rep.max_non_orthogonality < 80.0 and rep.min_volume > 0
-        ),  # fmt: skip
-    }
-
-
-def written_times(case: Path) -> list[str]:
-    """The written time directories after 0, earliest first."""
-    return [d.name for t, d in time_directories(case) if t > 0.0]
-
-
-def worst_mesh(case: Path) -> dict:
-    """checkMesh of every written time after 0: the worst non-orthogonality, skewness and
-    smallest volume, the wrongly oriented faces summed, the times that failed a check, and
-    whether the mesh stayed valid (no wrongly oriented face, non-orthogonality below 80
-    degrees, positive volumes)."""
-    per_time = {t: mesh_at(case, t) for t in written_times(case)}
-    rows = list(per_time.values())
-    worst_volume = min((r["min_volume"] for r in rows), default=float(np.inf))
-    oriented = sum(r["wrongly_oriented_faces"] for r in rows)
-    non_ortho = max((r["max_non_orthogonality"] for r in rows), default=0.0)
-    return {
-        "checked_times": len(rows),
-        "max_non_orthogonality": non_ortho,
-        "max_skewness": max((r["max_skewness"] for r in rows), default=0.0),
-        "wrongly_oriented_faces": oriented,
-        "min_volume": worst_volume,
-        "checkmesh_failed_times": " ".join(t for t, r in per_time.items() if not r["checkmesh_ok"]),
-        "mesh_valid": bool(oriented == 0 and non_ortho < 80.0 and worst_volume > 0),
     }
 
 

@@ -37,7 +37,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-from bench_mesh_motion import mesh_at, written_times
 from foamlib import FoamFieldFile, FoamFile
 
 from openfoam_cases import TravellingWave, build_case, find_shim
@@ -45,6 +44,7 @@ from openfoam_cases.case import FluidCase, Manifest
 from openfoam_cases.case_setup import write_dict
 from openfoam_cases.foam import run_utility
 from openfoam_cases.geometry.base import Block, BlockMesh2D, Patch
+from openfoam_cases.mesh_quality import mesh_at, written_times
 from openfoam_cases.prescribed import run_prescribed
 from openfoam_cases.run import FluidFailed
 from openfoam_cases.shim import build_shim

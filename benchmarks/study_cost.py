@@ -95,7 +95,7 @@ def run_row(run: Path, mesh: bool = False) -> dict | None:
     if "short_wave_rotation" in summary:
         row["short_wave_rotation_max_rad"] = summary["short_wave_rotation"]["max_rad"]
     if mesh and (run / "fluid").is_dir():
-        from bench_mesh_motion import worst_mesh
+        from openfoam_cases.mesh_quality import worst_mesh
 
         row.update(worst_mesh(run / "fluid"))
     return row

@@ -7,8 +7,6 @@ import json
 import sys
 from pathlib import Path
 
-from foamlib import FoamCase
-
 __all__ = ["main"]
 
 
@@ -61,6 +59,7 @@ def _check_mesh(args: argparse.Namespace) -> int:
 def _prescribed(args: argparse.Namespace) -> int:
     from .case import FluidCase
     from .checkmesh import check_mesh
+    from .mesh_quality import written_times
     from .prescribed import TravellingWave, run_prescribed
 
     case = FluidCase(args.case)
@@ -74,7 +73,7 @@ def _prescribed(args: argparse.Namespace) -> int:
         ramp=args.ramp,
     )
     result = run_prescribed(case, wave, args.end_time, n_outer=args.outer)
-    reports = {t: check_mesh(case.path, t) for t in _written_times(case.path)}
+    reports = {t: check_mesh(case.path, t) for t in written_times(case.path)}
     worst = max(reports, key=lambda t: reports[t].max_non_orthogonality, default=None)
     summary = {
         "case": str(case.path),
@@ -105,12 +104,6 @@ def _prescribed(args: argparse.Namespace) -> int:
     }
     print(json.dumps(summary, indent=2))
     return 0 if all(r.ok for r in reports.values()) else 1
-
-
-def _written_times(path: Path) -> list[str]:
-    """Names of the time directories after 0 that hold a moved mesh."""
-    moved = (d.path for d in FoamCase(path) if d.time > 0)
-    return [d.name for d in moved if (d / "polyMesh/points").is_file()]
 
 
 def main(argv: list[str] | None = None) -> int:
