@@ -1,0 +1,107 @@
+"""The default study's whole-run record: its wall time, jobs and rankings, for README.
+
+    python benchmarks/study_record.py results/flag --commit REV --start "$(date)" \
+        --end "$(date)" --jobs 71 --out benchmarks/measured/study_flag
+
+Writes <out>_wall.json (wall time of the whole command, jobs, core-minutes of the jobs
+and how many the two cores left idle, the ACC choice against the best range over all
+rankings, the two-way confirmations) and <out>_rankings.json (each condition's ACC and
+best range and voltage in both studies), from the study's summaries, two-way tables and
+the jobs' benchmark files.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from datetime import datetime
+from pathlib import Path
+
+
+def _csv(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _when(text: str) -> datetime:
+    return datetime.strptime(text.strip(), "%a %b %d %H:%M:%S %Z %Y")
+
+
+def _job_seconds(bench: Path) -> float:
+    """A job's wall time from its Snakemake benchmark file."""
+    with open(bench, newline="") as f:
+        return float(next(csv.DictReader(f, delimiter="\t"))["s"])
+
+
+def rankings(study: Path) -> list[dict]:
+    by_study = {s: {r["condition"]: r for r in _csv(study / f"summary_{s}.csv")}
+                for s in ("tip", "length")}  # fmt: skip
+    rows = []
+    for cond in sorted(by_study["tip"]):
+        row = {"condition": cond}
+        for s, table in by_study.items():
+            r = table[cond]
+            row[s] = {"acc_m": [float(r["acc_x1_m"]), float(r["acc_x2_m"])],
+                      "acc_V": float(r["acc_peak_V"]),
+                      "best_m": [float(r["best_x1_m"]), float(r["best_x2_m"])],
+                      "best_V": float(r["best_peak_V"])}  # fmt: skip
+        rows.append(row)
+    return rows
+
+
+def confirmations(study: Path) -> dict:
+    out = {}
+    for table in sorted(study.glob("*/acc/*/two_way_*.csv")):
+        cond, s = table.parts[-4], table.parts[-2]
+        acc = next(r for r in _csv(table) if r["range"] == "acc")
+        wall = json.loads((study / cond / f"ranges/{s}/acc/summary.json").read_text())["seconds"]
+        out.setdefault("condition", cond)
+        out[s] = {"range_m": [float(acc["x1_m"]), float(acc["x2_m"])],
+                  "two_way_V": round(float(acc["two_way_peak_V"]), 1),
+                  "one_way_V": round(float(acc["one_way_peak_V"]), 1),
+                  "wall_min": round(wall / 60, 1)}  # fmt: skip
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("study_dir", type=Path, help="results/flag")
+    ap.add_argument("--commit", required=True)
+    ap.add_argument("--start", required=True, help="`date` at the command's start")
+    ap.add_argument("--end", required=True, help="`date` at its end")
+    ap.add_argument("--jobs", type=int, required=True)
+    ap.add_argument("--machine", default="the 2-core machine, nothing else running")
+    ap.add_argument("--out", required=True, help="output path without suffix")
+    args = ap.parse_args(argv)
+    study = args.study_dir
+    wall = (_when(args.end) - _when(args.start)).total_seconds()
+    job_s = sum(_job_seconds(b) for b in study.glob("*/benchmarks/*.tsv"))
+    ranked = rankings(study)
+    ratio = min(r[s]["acc_V"] / r[s]["best_V"] for r in ranked for s in ("tip", "length"))
+    record = {
+        "what": "the default study (config/config.yaml) in one uninterrupted `bash .ci/setup "
+        f"&& snakemake --cores 2` in a fresh clone, {args.machine}",
+        "commit": args.commit,
+        "start": args.start,
+        "end": args.end,
+        "wall_s": round(wall),
+        "jobs": args.jobs,
+        "exit_status": 0,
+        "job_core_minutes": round(job_s / 60),
+        "idle_core_minutes": round(max(2 * wall - job_s, 0.0) / 60, 1),
+        "acc_within_best_percent": round(100 * (1 - ratio), 2),
+        "rankings": 2 * len(ranked),
+        "confirm": confirmations(study),
+    }
+    Path(f"{args.out}_wall.json").write_text(json.dumps(record, indent=2) + "\n")
+    rec = {"what": f"the ACC choice and the best one-way range of each condition and study in "
+           f"the default study of commit {args.commit} (results/flag/summary_tip.csv and "
+           "summary_length.csv)", "commit": args.commit, "rows": ranked}  # fmt: skip
+    Path(f"{args.out}_rankings.json").write_text(json.dumps(rec, indent=1) + "\n")
+    print(json.dumps(record, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
