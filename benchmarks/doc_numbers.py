@@ -54,11 +54,15 @@ def study_summary() -> str:
     done = [r for r in rows if r["state"] == "limit cycle"]
     checked = sum(int(r["checked_times"] or 0) for r in rows)
     c = wall["confirm"]
+    before = _load("study_flag_wall_9961823.json")
+    b_min, b_s = divmod(int(before["wall_s"]), 60)
     return (
         f"Measured on commit {wall['commit']} in a fresh clone, nothing else running on the "
-        f"2-core machine: **{minutes} min {seconds} s**, {wall['jobs']} jobs, "
+        f"2-core machine: **{minutes} min {seconds} s** (commit {before['commit']}'s study took "
+        f"{b_min} min {b_s} s on a slower machine: machines differ 2-3x), {wall['jobs']} jobs, "
         f"{wall['idle_core_minutes']:g} of {wall['job_core_minutes']} core-minutes idle. "
-        f"{len(done)} of {len(rows)} conditions on their limit cycles "
+        f"{len(done)} of {len(rows)} conditions on their limit cycles with "
+        f"{sum(int(r['unconverged_steps']) for r in rows)} unconverged steps "
         f"({_span([r['frequency_hz'] for r in done], '.1f')} Hz, tip amplitude "
         f"{_span([r['tip_amplitude_m'] for r in done], '.3f')} m), each run "
         f"{_span([r['job_wall_s'] / 60 for r in rows], '.1f')} min; checkMesh of "
