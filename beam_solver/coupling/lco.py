@@ -87,19 +87,16 @@ def settle_state(recorder: Recorder, model: BeamModel, settle, since: float) -> 
 def on_limit_cycle(recorder: Recorder, model: BeamModel, settle, since: float) -> bool:
     """True when the tip motion (and the voltage) recorded after ``since`` hold
     ``settle.periods`` steady whole periods."""
-    n = recorder.n
-    t = recorder.t[:n]
-    keep = t >= since
-    if keep.sum() < 16:
+    t, tip = tip_motion(recorder, model, since)
+    if t.size < 16:
         return False
-    tip = recorder.d[:n, -3:-1][keep] @ model.normal
     try:
-        m = steady_metrics(t[keep], tip, rtol=settle.rtol, min_periods=settle.periods)
+        m = steady_metrics(t, tip, rtol=settle.rtol, min_periods=settle.periods)
         if not m.steady[0] or model.electrode is None:
             return bool(m.steady[0])
-        voltage = recorder.phi[:n][keep]
+        voltage = recorder.phi[: recorder.n][recorder.t[: recorder.n] >= since]
         mv = steady_metrics(
-            t[keep], voltage, period=m.period, rtol=settle.rtol, min_periods=settle.periods
+            t, voltage, period=m.period, rtol=settle.rtol, min_periods=settle.periods
         )
         return bool(mv.steady[0])
     except NotLimitCycleError:

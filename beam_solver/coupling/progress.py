@@ -17,6 +17,7 @@ import os
 import time
 from pathlib import Path
 
+from peh_scene import Settle
 from peh_signals import classify_motion
 
 from ..output import write_json
@@ -88,8 +89,8 @@ class RunProgress:
 
     def _motion(self, recorder, model) -> dict:
         t, tip = tip_motion(recorder, model, self.since if self.settle is not None else 0.0)
-        periods = self.settle.periods if self.settle is not None else 4
-        rtol = self.settle.rtol if self.settle is not None else 0.02
+        test = self.settle or Settle()  # the scene's limit-cycle test, or its defaults
+        periods, rtol = test.periods, test.rtol
         if t.size < 16:
             return {"tip_amplitude_m": None, "motion": "starting", "settled_periods": 0,
                     "settle_periods": periods}  # fmt: skip

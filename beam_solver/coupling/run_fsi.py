@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from peh_scene import Scene
+from peh_scene import Scene, Settle
 from peh_signals import classify_motion
 
 from ..dynamics import DynamicBeam, NewtonError
@@ -209,8 +209,8 @@ def _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time) -
     criterion reads; for a run its cap ended, the history that the workflow keeps."""
     settle = scene.time.settle
     t, tip = tip_motion(side.recorder, side.model, since)
-    rtol, periods = (settle.rtol, settle.periods) if settle is not None else (0.02, 4)
-    outcome = classify_motion(t, tip, rtol=rtol, min_periods=periods).as_dict()
+    test = settle or Settle()  # the scene's limit-cycle test, or its defaults
+    outcome = classify_motion(t, tip, rtol=test.rtol, min_periods=test.periods).as_dict()
     if ended == NO_FLUTTER:
         outcome["kind"] = "decaying"
     summary["outcome"] = outcome
