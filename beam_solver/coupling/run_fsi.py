@@ -131,7 +131,8 @@ class _BeamSide:
             state = beam.start(
                 b.t, b.d, b.v, b.g, warm_voltage(model, warm), source_moment(warm_scene, b)
             )
-            accelerator.restore(warm.accelerator, new_tolerance=True)
+            if warm.accelerator:  # none from another mesh level's lumped points
+                accelerator.restore(warm.accelerator, new_tolerance=True)
             recorder.add(state.t, state.d, state.phi)
         elif checkpoint is None:
             d0 = np.zeros(model.n_dofs)

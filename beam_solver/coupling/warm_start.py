@@ -10,6 +10,7 @@ source's motion has its voltage.
 from __future__ import annotations
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +48,9 @@ _WARM_CONTROLS = (
 #: the beam's state carry over unchanged): the coupling's tolerance, the beam theory, and
 #: whether the wall shear stress is added to the load
 _WARM_LEVERS = {"coupling": ("tolerance",), "beam": ("theory",), "fluid": ("viscous_traction",)}
+#: a warm start at another mesh level: a new case of the scene's own level, moved to the
+#: source's interface, with the source's flow mapped onto it (openfoam_cases.level_map)
+_WARM_LEVEL = ("mesh",)
 
 
 def warm_case(scene: Scene, out_dir: Path, source: Path, say):
@@ -69,7 +73,7 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         a, b = dict(now.get(section) or {}), dict(was.get(section) or {})
         free = _WARM_LEVERS.get(section, ())
         if section == "fluid":  # the flow condition may change (a neighbouring condition)
-            free += _WARM_CONDITION + _WARM_CONTROLS
+            free += _WARM_CONDITION + _WARM_CONTROLS + _WARM_LEVEL
         for key in free:
             a.pop(key, None), b.pop(key, None)
         return a == b
@@ -79,7 +83,8 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         raise ValueError(
             f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
             f"only circuit, time, the flow condition ({', '.join(_WARM_CONDITION)}) "
-            f"the fluid's solver controls ({', '.join(_WARM_CONTROLS)}) and the levers "
+            f"the fluid's solver controls ({', '.join(_WARM_CONTROLS)}), the mesh level "
+            f"(fluid.mesh) and the levers "
             f"{', '.join(f'{k}.{v}' for k, vs in _WARM_LEVERS.items() for v in vs)} may change"
         )
     new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
@@ -94,6 +99,18 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         )
     src_case = source / "fluid"
     case_dir = out_dir / "fluid"
+    if now["fluid"]["mesh"] != was["fluid"]["mesh"]:
+        case = _level_case(scene, out_dir, src_case, time_dir.name, checkpoint, say)
+        write_json(out_dir / "scene.json", now)
+        write_json(out_dir / WARM_START, {
+            "source": str(source), "time": checkpoint.time,
+            "mesh": [was["fluid"]["mesh"], now["fluid"]["mesh"]],
+        })  # fmt: skip
+        if say:
+            say(f"warm start from {source} ({was['fluid']['mesh']} mesh) at "
+                f"t = {checkpoint.time:g} s on the {now['fluid']['mesh']} mesh")  # fmt: skip
+        # the accelerator's past steps live on the source's lumped points: start it afresh
+        return case, replace(checkpoint, accelerator={}), before
     keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
 
     sampler = src_case / "postProcessing" / SAMPLER
@@ -140,12 +157,35 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
     return FluidCase(case_dir), checkpoint, before
 
 
+def _level_case(scene: Scene, out_dir: Path, src_case: Path, time_name: str, checkpoint, say):
+    """A case of the scene's own mesh level carrying the source's flow at the checkpoint:
+    built afresh, its mesh moved to the beam's interface there, U and p mapped."""
+    from foamlib import FoamFile
+
+    from openfoam_cases import build_case
+    from openfoam_cases.level_map import map_flow_onto
+
+    from .interface import InterfaceMap
+
+    shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
+    case_dir = out_dir / "fluid"
+    case = build_case(scene, case_dir, end_time=scene.time.end, overwrite=True, progress=say)
+    iface = InterfaceMap(BeamModel(scene), np.asarray(case.s), scene.coupling.rotation)
+    points, angles = iface.motion(iface.vector(checkpoint.beam.d))
+    try:
+        map_flow_onto(case, src_case, time_name, points, angles, say=say)
+    except BaseException:  # no half-mapped case: the next attempt builds it again
+        shutil.rmtree(case_dir, ignore_errors=True)
+        raise
+    with FoamFile(case_dir / "system/controlDict") as f:
+        f["startFrom"] = "latestTime"
+    return case
+
+
 def _switch_viscous_traction(case_dir: Path, on: bool, sampled: bool) -> None:
     """The copied case's manifest says whether the run adds the wall shear stress. Off:
     the case still samples it (the sampler stays in controlDict), the load ignores it.
     On needs the source's sample of the start time."""
-    from dataclasses import replace
-
     from openfoam_cases.case import MANIFEST_NAME, Manifest
 
     path = case_dir / MANIFEST_NAME
