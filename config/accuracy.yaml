@@ -40,6 +40,9 @@ conditions:
   f_medium_dt2: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 4.0e-4}
   f_medium_dth: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 1.0e-4}
   f_fine: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
+  # the warm start's bias: the medium level warm-started from the coarse limit cycle,
+  # against f_medium from rest
+  f_medium_warm: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   f_finer: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   # fast branch, one parameter at a time on the coarse limit cycle, against the control:
   # the same warm start with nothing changed (what the continuation alone moves: 0.9 % in
@@ -69,6 +72,7 @@ conditions:
   s_fine: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
 levels:
   f_medium: medium
+  f_medium_warm: medium
   f_medium_dt2: medium
   f_medium_dth: medium
   f_fine: fine
@@ -82,6 +86,12 @@ time_step_scale:
   s_medium: 1.5625
   s_fine: 1.5625
 warm_start_from:
+  # the finer levels from the next coarser level's limit cycle (a cross-level warm start:
+  # the mesh moved to the beam, U and p mapped; openfoam_cases.level_map)
+  f_medium_warm: f_coarse
+  f_fine: f_medium
+  f_finer: f_fine
+  s_fine: s_medium
   f_coarse_cont: f_coarse
   s_coarse_cont: s_coarse
   f_coarse_dt2: f_coarse
