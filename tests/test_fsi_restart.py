@@ -202,16 +202,18 @@ def test_a_warm_start_stopped_before_its_first_checkpoint_starts_again_from_its_
     assert np.load(tmp_path / "b/beam.npz")["t"][0] == pytest.approx(0.01)
 
 
-def test_a_warm_start_may_change_the_time_step_but_not_the_mesh(tmp_path):
+def test_a_warm_start_may_change_the_time_step_but_not_the_domain(tmp_path):
     data = {**SCENE, "time": {"end": 0.005, "rho_inf": 0.8}}
     run_fsi(parse_scene(data), tmp_path / "a", progress=False)
     finer = {**data, "fluid": {**data["fluid"], "dt": 5.0e-4}, "time": {"end": 0.0075}}
     run_fsi(parse_scene(finer), tmp_path / "b", progress=False, warm_start=tmp_path / "a")
     steps = read_step_records(tmp_path / "b" / "coupling.csv")
     assert [round(r.dt, 9) for r in steps] == [5.0e-4] * 5
-    other_mesh = {**data, "fluid": {**data["fluid"], "cells_along_beam": 24}}
+    # another resolution is a cross-level warm start (test_level_map.py); another domain
+    # has no flow to map from
+    other_domain = {**data, "fluid": {**data["fluid"], "flag_thickness": 0.004}}
     with pytest.raises(ValueError, match="differs from that of .* in fluid"):
-        run_fsi(parse_scene(other_mesh), tmp_path / "c", progress=False,
+        run_fsi(parse_scene(other_domain), tmp_path / "c", progress=False,
                 warm_start=tmp_path / "a")  # fmt: skip
 
 

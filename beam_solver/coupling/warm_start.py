@@ -50,7 +50,7 @@ _WARM_CONTROLS = (
 _WARM_LEVERS = {"coupling": ("tolerance",), "beam": ("theory",), "fluid": ("viscous_traction",)}
 #: a warm start at another mesh level: a new case of the scene's own level, moved to the
 #: source's interface, with the source's flow mapped onto it (openfoam_cases.level_map)
-_WARM_LEVEL = ("mesh",)
+_WARM_LEVEL = ("mesh", "cells_along_beam", "wall_grading", "lumped_points")
 
 
 def warm_case(scene: Scene, out_dir: Path, source: Path, say):
@@ -83,8 +83,8 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         raise ValueError(
             f"warm start: the scene differs from that of {source} in {', '.join(differ)}; "
             f"only circuit, time, the flow condition ({', '.join(_WARM_CONDITION)}) "
-            f"the fluid's solver controls ({', '.join(_WARM_CONTROLS)}), the mesh level "
-            f"(fluid.mesh) and the levers "
+            f"the fluid's solver controls ({', '.join(_WARM_CONTROLS)}), the mesh's "
+            f"resolution ({', '.join(_WARM_LEVEL)}) and the levers "
             f"{', '.join(f'{k}.{v}' for k, vs in _WARM_LEVERS.items() for v in vs)} may change"
         )
     new_condition = any(now["fluid"][k] != was["fluid"][k] for k in _WARM_CONDITION)
@@ -99,16 +99,21 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
         )
     src_case = source / "fluid"
     case_dir = out_dir / "fluid"
-    if now["fluid"]["mesh"] != was["fluid"]["mesh"]:
+    if any(now["fluid"][k] != was["fluid"][k] for k in _WARM_LEVEL):
         case = _level_case(scene, out_dir, src_case, time_dir.name, checkpoint, say)
+        from openfoam_cases.case import MANIFEST_NAME, Manifest
+
+        cells = [Manifest.read(d / MANIFEST_NAME).cells for d in (src_case, case.path)]
         write_json(out_dir / "scene.json", now)
         write_json(out_dir / WARM_START, {
             "source": str(source), "time": checkpoint.time,
-            "mesh": [was["fluid"]["mesh"], now["fluid"]["mesh"]],
+            "mesh": [was["fluid"]["mesh"], now["fluid"]["mesh"]], "cells": cells,
         })  # fmt: skip
         if say:
-            say(f"warm start from {source} ({was['fluid']['mesh']} mesh) at "
-                f"t = {checkpoint.time:g} s on the {now['fluid']['mesh']} mesh")  # fmt: skip
+            say(
+                f"warm start from {source} ({cells[0]} cells) at t = {checkpoint.time:g} s "
+                f"on {cells[1]} cells (U and p mapped)"
+            )
         # the accelerator's past steps live on the source's lumped points: start it afresh
         return case, replace(checkpoint, accelerator={}), before
     keep = {time_dir.name, "constant", "system", "0", "case.foam", "comms"}
