@@ -44,8 +44,8 @@ from .criterion import (
     tip_profile,
 )
 from .optimum import ExactOptimum, exact_optimum, optimal_resistance
-from .params import CircuitConstants
-from .rank import RankedRange, Ranking, rank_study
+from .params import CircuitConstants, SteadyTest
+from .rank import RankedRange, Ranking, StudySpec, rank_study
 from .record import PsiRecord, RecordError, load_record
 from .voltage import one_way_voltage, voltage, voltages
 
@@ -78,6 +78,8 @@ __all__ = [
     "Ranking",
     "RankedRange",
     "CircuitConstants",
+    "SteadyTest",
+    "StudySpec",
     "load_record",
     "PsiRecord",
     "RecordError",

@@ -12,8 +12,8 @@ from pydantic import ValidationError
 from . import __version__
 from .options import RankOptions, option_errors
 from .output import csv_bytes, figure_bytes, json_bytes, write_files
-from .params import CircuitConstants
-from .rank import COLUMNS, STUDIES, Ranking, rank_study
+from .params import CircuitConstants, SteadyTest
+from .rank import COLUMNS, STUDIES, Ranking, StudySpec, rank_study
 from .record import PsiRecord, load_record
 
 __all__ = ["main", "build_parser"]
@@ -296,12 +296,8 @@ def _rank(args, opt: RankOptions) -> int:
         record.x,
         record.Q,
         constants,
-        length=opt.length,
-        x_mid=opt.x_mid,
-        coverages=opt.coverage,
-        min_length=opt.min_length,
-        rtol=opt.rtol,
-        min_periods=opt.min_periods,
+        spec=StudySpec(opt.length, tuple(opt.x_mid), tuple(opt.coverage), opt.min_length),
+        steady=SteadyTest(opt.rtol, opt.min_periods),
     )
     table = csv_bytes(COLUMNS, [r.as_dict() for r in ranking.rows])
     figure = figure_bytes(ranking_figure(ranking), fmt=args.figure_format)

@@ -17,7 +17,7 @@ from peh_signals import NotLimitCycleError, lco_period, metrics_rows, steady_met
 
 from ._checks import as_field, as_positive, as_range, as_stations, as_times, is_uniform
 from .criterion import _offset_for_length
-from .params import CircuitConstants
+from .params import DEFAULT_STEADY, CircuitConstants, SteadyTest
 from .stations import rows_at
 from .voltage import (
     DEFAULT_MAX_BYTES,
@@ -126,13 +126,10 @@ def evaluate_pairs(
     Q,
     i,
     j,
-    theta,
-    c,
-    R,
+    circuit: CircuitConstants,
     *,
     period: float,
-    rtol: float = 0.02,
-    min_periods: int = 3,
+    steady: SteadyTest = DEFAULT_STEADY,
     max_bytes: int = DEFAULT_MAX_BYTES,
 ):
     """Steady peak voltage and mean power of the station pairs ``(i[k], j[k])``.
@@ -145,11 +142,12 @@ def evaluate_pairs(
     Returns
     -------
     peak, power : (npairs,) arrays, V and W (NaN where not steady)
-    steady : (npairs,) bool array
+    settled : (npairs,) bool array, the pairs on their limit cycle
     """
+    theta, c, R = circuit.theta, circuit.c, circuit.R
     n = i.size
     peak, power = np.full(n, np.nan), np.full(n, np.nan)
-    steady = np.zeros(n, dtype=bool)
+    settled = np.zeros(n, dtype=bool)
     uniform = is_uniform(t)
     max_rows = max(1, max_bytes // (Q.shape[1] * 8 * 8))  # about eight (rows, nt) arrays
     for sl in _blocks(j - i, max_rows):
@@ -158,9 +156,9 @@ def evaluate_pairs(
         Rs = np.full(ii.size, R)
         phi = response(t, uniform, _pair_delta(Q, ii, jj), theta, C_p, Rs)
         phi = without_free_decay(t, phi, Rs * C_p, period)
-        sm = metrics_rows(t, phi, R, period, rtol, min_periods)
-        peak[sl], power[sl], steady[sl] = sm.peak, sm.mean_power, sm.steady
-    return peak, power, steady
+        sm = metrics_rows(t, phi, R, period, steady.rtol, steady.min_periods)
+        peak[sl], power[sl], settled[sl] = sm.peak, sm.mean_power, sm.steady
+    return peak, power, settled
 
 
 def exact_optimum(
@@ -173,8 +171,7 @@ def exact_optimum(
     x2: float | None = None,
     length: float | None = None,
     period: float | None = None,
-    rtol: float = 0.02,
-    min_periods: int = 3,
+    steady: SteadyTest = DEFAULT_STEADY,
     max_bytes: int = DEFAULT_MAX_BYTES,
 ) -> ExactOptimum:
     """The best electrode range by one-way voltage and by power, over all station pairs.
@@ -196,8 +193,8 @@ def exact_optimum(
         Only ranges of this length, as in the paper's study two.
     period : float, s, optional
         LCO period; detected from the whole field when not given.
-    rtol, min_periods
-        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
+    steady : SteadyTest
+        When a range's voltage counts as on its limit cycle.
     max_bytes : int
         Memory bound of one block of pairs.
 
@@ -220,24 +217,15 @@ def exact_optimum(
         raise ValueError(f"R: expected one load resistance, got shape {np.shape(R)}")
     i, j = _pairs(x, float(min_length), x2, length)
     T = lco_period(t, Q) if period is None else as_positive(period, "period")
-    peak, power, steady = evaluate_pairs(
-        t,
-        x,
-        Q,
-        i,
-        j,
-        theta,
-        c,
-        float(Rv[0]),
-        period=T,
-        rtol=rtol,
-        min_periods=min_periods,
-        max_bytes=max_bytes,
+    constants = CircuitConstants(float(theta), float(c), float(Rv[0]))
+    peak, power, settled = evaluate_pairs(
+        t, x, Q, i, j, constants, period=T, steady=steady, max_bytes=max_bytes
     )
-    if not np.any(steady):
+    if not np.any(settled):
         raise NotLimitCycleError(
             f"none of the {i.size} ranges has reached a limit cycle (period {T:.5g} s, "
-            f"rtol {rtol}, {min_periods} periods); record a longer time or loosen rtol"
+            f"rtol {steady.rtol}, {steady.min_periods} periods); record a longer time or "
+            "loosen rtol"
         )
     kv = int(np.nanargmax(peak))
     kp = int(np.nanargmax(power))
@@ -251,7 +239,7 @@ def exact_optimum(
         x2=x[j],
         peak=peak,
         power=power,
-        steady=steady,
+        steady=settled,
     )
 
 
@@ -266,8 +254,7 @@ def optimal_resistance(
     bounds: tuple[float, float] = (1.0, 1e9),
     grid: int = 49,
     period: float | None = None,
-    rtol: float = 0.02,
-    min_periods: int = 3,
+    steady: SteadyTest = DEFAULT_STEADY,
 ) -> float:
     """The load resistance that maximises the mean one-way power of ``[x1, x2]``.
 
@@ -287,8 +274,10 @@ def optimal_resistance(
         Search interval.
     grid : int
         Number of grid values (>= 5).
-    period, rtol, min_periods
-        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
+    period : float, s, optional
+        LCO period; detected from the range's rotation difference when not given.
+    steady : SteadyTest
+        When the voltage counts as on its limit cycle.
 
     Returns
     -------
@@ -319,7 +308,9 @@ def optimal_resistance(
     def powers(Rs: np.ndarray) -> np.ndarray:
         dpsis = np.broadcast_to(dpsi, (Rs.size, dpsi.size))
         phi = one_way_voltage(t, dpsis, theta, C_p, Rs, period=T)
-        return steady_metrics(t, phi, Rs, period=T, rtol=rtol, min_periods=min_periods).mean_power
+        return steady_metrics(
+            t, phi, Rs, period=T, rtol=steady.rtol, min_periods=steady.min_periods
+        ).mean_power
 
     logs = np.linspace(math.log(lo), math.log(hi), int(grid))
     p = powers(np.exp(logs))

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["CircuitConstants"]
+__all__ = ["CircuitConstants", "SteadyTest", "DEFAULT_STEADY"]
 
 
 @dataclass(frozen=True)
@@ -21,3 +21,16 @@ class CircuitConstants:
     theta: float
     c: float
     R: float
+
+
+@dataclass(frozen=True)
+class SteadyTest:
+    """When a voltage is on its limit cycle: the peaks of its last ``min_periods`` periods
+    agree within ``rtol`` (:func:`peh_signals.steady_metrics`)."""
+
+    rtol: float = 0.02
+    min_periods: int = 3
+
+
+#: the limit-cycle test unless a caller names its own
+DEFAULT_STEADY = SteadyTest()

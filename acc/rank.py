@@ -31,7 +31,7 @@ from ._checks import as_field, as_stations, as_times
 from .baseline import strain_node_range
 from .criterion import algorithm1, algorithm2, averaged_curvatures, free_optimum
 from .optimum import ExactOptimum, exact_optimum
-from .params import CircuitConstants
+from .params import DEFAULT_STEADY, CircuitConstants, SteadyTest
 from .voltage import voltages
 
 __all__ = [
@@ -46,6 +46,8 @@ __all__ = [
     "Ranking",
     "study_candidates",
     "rank_study",
+    "StudySpec",
+    "PAPER_STUDIES",
 ]
 
 STUDIES = ("tip", "length", "free")
@@ -74,6 +76,22 @@ PAPER_X_MID = (
 )
 #: coverages of the paper's study one (section 4.2.1), percent of the beam length
 PAPER_COVERAGES = tuple(range(10, 101, 5))
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """The candidate ranges of the studies: the ``length`` study's electrode length (m)
+    and centres (m), the ``tip`` study's coverages (percent of the beam), the ``free``
+    study's shortest electrode (m)."""
+
+    length: float = 0.1
+    x_mid: tuple[float, ...] = PAPER_X_MID
+    coverages: tuple[float, ...] = PAPER_COVERAGES
+    min_length: float = 0.05
+
+
+#: the paper's studies (section 4.2)
+PAPER_STUDIES = StudySpec()
 
 
 @dataclass(frozen=True)
@@ -207,11 +225,7 @@ def study_candidates(
     study: str,
     x,
     Q,
-    *,
-    length: float = 0.1,
-    x_mid=PAPER_X_MID,
-    coverages=PAPER_COVERAGES,
-    min_length: float = 0.05,
+    spec: StudySpec = PAPER_STUDIES,
 ):
     """Candidate ranges of a study, without the exact optimum.
 
@@ -228,7 +242,7 @@ def study_candidates(
     notes: list[str] = []
     tip = float(x[-1])
     if study == "tip":
-        for p in coverages:
+        for p in spec.coverages:
             if not 0.0 < p <= 100.0:
                 raise ValueError(f"coverages: each must lie in (0, 100] percent, got {p!r}")
             cands.append(
@@ -249,37 +263,37 @@ def study_candidates(
                 *strain_node_range(x, Q, "node", x2=tip),
             )
         )
-        settings = {"x2_m": tip, "coverages_percent": list(coverages)}
+        settings = {"x2_m": tip, "coverages_percent": list(spec.coverages)}
     elif study == "length":
-        for xm in x_mid:
-            x1, x2 = xm - 0.5 * length, xm + 0.5 * length
+        for xm in spec.x_mid:
+            x1, x2 = xm - 0.5 * spec.length, xm + 0.5 * spec.length
             tol = 1e-9 * span
             if x1 < x[0] - tol or x2 > x[-1] + tol:
                 raise ValueError(
-                    f"x_mid: an electrode of {length:g} m centred at {xm:g} m spans "
+                    f"x_mid: an electrode of {spec.length:g} m centred at {xm:g} m spans "
                     f"[{x1:.6g}, {x2:.6g}] m, outside the stations [{x[0]:.6g}, {x[-1]:.6g}] m"
                 )
             cands.append((f"x_mid {xm:g} m", "study", max(x1, float(x[0])), min(x2, tip)))
-        cands.append(("Algorithm 2", "acc", *algorithm2(x, Q, length)))
+        cands.append(("Algorithm 2", "acc", *algorithm2(x, Q, spec.length)))
         try:
             cands.append(
                 (
                     "strain node: node-free position",
                     "baseline-node",
-                    *strain_node_range(x, Q, "node", length=length),
+                    *strain_node_range(x, Q, "node", length=spec.length),
                 )
             )
         except ValueError as exc:
             notes.append(f"no node baseline: {exc}")
         notes.append("the rotation-difference baseline of a fixed length is the Algorithm 2 range")
-        settings = {"length_m": length, "x_mid_m": list(x_mid)}
+        settings = {"length_m": spec.length, "x_mid_m": list(spec.x_mid)}
     elif study == "free":
-        cands.append(("free optimum (ACC)", "acc", *free_optimum(x, Q, min_length)))
+        cands.append(("free optimum (ACC)", "acc", *free_optimum(x, Q, spec.min_length)))
         cands.append(
             (
                 "strain node: max rotation difference",
                 "baseline-rotation",
-                *strain_node_range(x, Q, "rotation", min_length=min_length),
+                *strain_node_range(x, Q, "rotation", min_length=spec.min_length),
             )
         )
         try:
@@ -287,13 +301,13 @@ def study_candidates(
                 (
                     "strain node: node-to-node segment",
                     "baseline-node",
-                    *strain_node_range(x, Q, "node", min_length=min_length),
+                    *strain_node_range(x, Q, "node", min_length=spec.min_length),
                 )
             )
         except ValueError as exc:
             notes.append(f"no node baseline: {exc}")
         cands.append(("full coverage", "reference", float(x[0]), tip))
-        settings = {"min_length_m": min_length}
+        settings = {"min_length_m": spec.min_length}
     else:
         raise ValueError(f"study: must be one of {', '.join(STUDIES)}, got {study!r}")
     return cands, settings, notes
@@ -313,12 +327,8 @@ def rank_study(
     Q,
     constants: CircuitConstants,
     *,
-    length: float = 0.1,
-    x_mid=PAPER_X_MID,
-    coverages=PAPER_COVERAGES,
-    min_length: float = 0.05,
-    rtol: float = 0.02,
-    min_periods: int = 3,
+    spec: StudySpec = PAPER_STUDIES,
+    steady: SteadyTest = DEFAULT_STEADY,
 ) -> Ranking:
     """Evaluate and rank the ranges of one study.
 
@@ -330,16 +340,10 @@ def rank_study(
     Q : (nx, nt) array, rad
     constants : CircuitConstants
         ``theta`` (N m/V), ``c`` (F/m), ``R`` (Ohm).
-    length : float, m
-        Electrode length of the ``length`` study.
-    x_mid : sequence of float, m
-        Electrode centres of the ``length`` study.
-    coverages : sequence of float, percent
-        Coverages of the ``tip`` study.
-    min_length : float, m
-        Shortest electrode of the ``free`` study.
-    rtol, min_periods
-        Limit-cycle test, see :func:`peh_signals.steady_metrics`.
+    spec : StudySpec
+        The studies' candidate ranges.
+    steady : SteadyTest
+        When a range's voltage counts as on its limit cycle.
 
     Raises
     ------
@@ -354,23 +358,18 @@ def rank_study(
     # The criterion reads the limit cycle, the last min_periods periods (those whose
     # voltages the steady test compares), not the start: a start pulse bends the flag
     # in higher modes, and a max over the whole record would take its curvature
-    cycle = t >= t[-1] - min_periods * T
+    cycle = t >= t[-1] - steady.min_periods * T
     if cycle.sum() < 2:
         cycle = np.ones_like(t, dtype=bool)
     Q_cycle = Q[:, cycle]
-    cands, settings, notes = study_candidates(
-        study, x, Q_cycle, length=length, x_mid=x_mid, coverages=coverages,
-        min_length=min_length,
-    )  # fmt: skip
-    theta, c, R = constants.theta, constants.c, constants.R
+    cands, settings, notes = study_candidates(study, x, Q_cycle, spec)
+    R = constants.R
     constraint = {
         "tip": {"x2": float(x[-1])},
-        "length": {"length": length},
-        "free": {"min_length": min_length},
+        "length": {"length": spec.length},
+        "free": {"min_length": spec.min_length},
     }[study]
-    ex = exact_optimum(
-        t, x, Q, constants, period=T, rtol=rtol, min_periods=min_periods, **constraint
-    )
+    ex = exact_optimum(t, x, Q, constants, period=T, steady=steady, **constraint)
     if ex.n_unsteady:
         notes.append(
             f"{ex.n_unsteady} of {ex.x1.size} station ranges did not reach a limit "
@@ -382,8 +381,8 @@ def rank_study(
     cands.append(("exact optimum by power", "exact-power", float(ex.x1[kp]), float(ex.x2[kp])))
     ranges = np.array([[c_[2], c_[3]] for c_ in cands])
     alpha = averaged_curvatures(x, Q_cycle, ranges)
-    phi = voltages(t, x, Q, ranges, theta, c, R, period=T)
-    sm = steady_metrics(t, phi, R, period=T, rtol=rtol, min_periods=min_periods)
+    phi = voltages(t, x, Q, ranges, constants, period=T)
+    sm = steady_metrics(t, phi, R, period=T, rtol=steady.rtol, min_periods=steady.min_periods)
     # A range whose voltage has not settled is kept in the table without a peak or a
     # power (ranked last) and named in the notes; only the criterion's own range must
     # be steady, since it is the study's answer.
@@ -412,7 +411,8 @@ def rank_study(
     chosen = next(r for r in rows if r.kind == "acc")
     rows.sort(key=lambda r: r.rank_voltage)
     settings = {
-        **settings, "station_span_m": float(span), "rtol": rtol, "min_periods": min_periods,
+        **settings, "station_span_m": float(span), "rtol": steady.rtol,
+        "min_periods": steady.min_periods,
         "criterion_window_s": [float(t[cycle][0]), float(t[-1])],
     }  # fmt: skip
     return Ranking(

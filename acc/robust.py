@@ -16,6 +16,7 @@ import numpy as np
 
 from peh_signals import NotLimitCycleError, lco_period, steady_metrics
 
+from .params import CircuitConstants
 from .record import PsiRecord
 from .voltage import voltages
 
@@ -31,7 +32,8 @@ def _powers(records: Mapping[str, PsiRecord], ranges, R) -> np.ndarray:
     for k, rec in enumerate(records.values()):
         try:
             T = lco_period(rec.t, rec.Q)
-            phi = voltages(rec.t, rec.x, rec.Q, ranges, rec.theta, rec.c, R, period=T)
+            circuit = CircuitConstants(rec.theta, rec.c, R)
+            phi = voltages(rec.t, rec.x, rec.Q, ranges, circuit, period=T)
             m = steady_metrics(rec.t, phi, R, period=T)
         except NotLimitCycleError:
             continue

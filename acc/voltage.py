@@ -30,6 +30,7 @@ import numpy as np
 from scipy.signal import lfilter
 
 from ._checks import as_field, as_range, as_ranges, as_rows, as_stations, as_times, is_uniform
+from .params import CircuitConstants
 from .stations import delta_rows, row_chunks
 
 __all__ = [
@@ -184,7 +185,14 @@ def one_way_voltage(
 
 
 def voltages(
-    t, x, Q, ranges, theta, c, R, *, period: float | None = None, max_bytes: int = DEFAULT_MAX_BYTES
+    t,
+    x,
+    Q,
+    ranges,
+    circuit: CircuitConstants,
+    *,
+    period: float | None = None,
+    max_bytes: int = DEFAULT_MAX_BYTES,
 ) -> np.ndarray:
     """One-way voltages of many electrode ranges at once.
 
@@ -197,10 +205,9 @@ def voltages(
         Rotation field psi (paper layout), linear in x between stations.
     ranges : (nr, 2) array, m
         Electrode ends ``[x1, x2]``.
-    theta : float, N m/V
-    c : float, F/m
-        Capacitance per unit electrode length, ``C_p = c (x2 - x1)``.
-    R : float or (nr,) array, Ohm
+    circuit : CircuitConstants
+        ``theta`` (N m/V), capacitance per electrode length ``c`` (F/m, ``C_p = c (x2 -
+        x1)``), the load ``R`` (Ohm; a float, or one per range)
     period : float, s, optional
         The limit cycle's period: each voltage without its circuit's free decay.
 
@@ -212,7 +219,7 @@ def voltages(
     Q = as_field(Q, x.size)
     t = as_times(t, Q.shape[1])
     r = as_ranges(x, ranges)
-    c = np.asarray(c, dtype=float)
+    theta, c, R = circuit.theta, np.asarray(circuit.c, dtype=float), circuit.R
     if c.ndim != 0 or not math.isfinite(float(c)) or float(c) <= 0.0:
         raise ValueError(
             f"c: capacitance per length must be a positive finite scalar (F/m), got {c!r}"
@@ -226,7 +233,7 @@ def voltages(
     return out
 
 
-def voltage(t, x, Q, x1, x2, theta, c, R) -> np.ndarray:
+def voltage(t, x, Q, x1, x2, circuit: CircuitConstants) -> np.ndarray:
     """One-way voltage of the electrode ``[x1, x2]``.
 
     Parameters
@@ -236,9 +243,8 @@ def voltage(t, x, Q, x1, x2, theta, c, R) -> np.ndarray:
     Q : (nx, nt) array, rad
     x1, x2 : float, m
         Electrode ends; between stations psi is interpolated linearly.
-    theta : float, N m/V
-    c : float, F/m
-    R : float, Ohm
+    circuit : CircuitConstants
+        ``theta`` (N m/V), ``c`` (F/m), ``R`` (Ohm)
 
     Returns
     -------
@@ -246,7 +252,7 @@ def voltage(t, x, Q, x1, x2, theta, c, R) -> np.ndarray:
     """
     x = as_stations(x)
     x1, x2 = as_range(x, x1, x2, name="[x1, x2]")
-    return voltages(t, x, Q, [[x1, x2]], theta, c, R)[0]
+    return voltages(t, x, Q, [[x1, x2]], circuit)[0]
 
 
 #: the free decay is removed only where it lasts into the last period: more than this

@@ -81,7 +81,7 @@ def check_sample(t, x, Q, ex, n: int = 12, seed: int = 0) -> float:
     rng = np.random.default_rng(seed)
     worst = 0.0
     for k in rng.choice(ex.x1.size, n, replace=False):
-        phi = acc.voltage(t, x, Q, ex.x1[k], ex.x2[k], THETA, C, R)
+        phi = acc.voltage(t, x, Q, ex.x1[k], ex.x2[k], acc.CircuitConstants(THETA, C, R))
         v = acc.steady_peak(t, phi, period=ex.period)
         worst = max(worst, abs(v - ex.peak[k]) / v)
     return worst
@@ -123,6 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         "tasks": {},
     }
     ex_holder = {}
+    constants = acc.CircuitConstants(THETA, C, R)
 
     def exact():
         ex_holder["ex"] = acc.exact_optimum(
@@ -135,10 +136,9 @@ def main(argv: list[str] | None = None) -> int:
         "algorithm1": lambda: acc.algorithm1(x, Q, x[-1]),
         "algorithm2": lambda: acc.algorithm2(x, Q, 0.1),
         "voltages_20_ranges": lambda: acc.voltages(
-            t, x, Q, np.column_stack([np.linspace(0.12, 0.6, 20), np.full(20, 0.7)]), THETA, C, R
+            t, x, Q, np.column_stack([np.linspace(0.12, 0.6, 20), np.full(20, 0.7)]), constants
         ),
     }
-    constants = acc.CircuitConstants(THETA, C, R)
     for study in acc.rank.STUDIES:
         tasks[f"rank_study_{study}"] = lambda s=study: acc.rank_study(s, t, x, Q, constants)
     rss_before = _maxrss_mib()

@@ -61,9 +61,7 @@ def parts(run: Path, repeat: int = 200) -> dict:
     chunk = int(log.stat().st_size / exchanges)
 
     def scan() -> None:
-        health = LogHealth(log, 1e9, 1e9)
-        health._pos = log.stat().st_size - chunk
-        health.scan()
+        LogHealth(log, 1e9, 1e9, start=log.stat().st_size - chunk).scan()
 
     row = {
         "run": run.name,
@@ -94,7 +92,7 @@ def parts(run: Path, repeat: int = 200) -> dict:
             sampler = TractionSampler(Path(tmp), patches, scene.fluid.density)
             update_ms = _ms(sampler.update, max(repeat // 4, 1))
             points = np.random.default_rng(0).random((n_points, 2))
-            row["faces"] = int(sampler._faces[0].shape[0])
+            row["faces"] = sampler.faces
             row["traction_lumped_ms"] = _ms(lambda: sampler.lumped(points), repeat)
             row["traction_read_per_step_ms"] = update_ms
             row["traction_read_ms"] = update_ms / row["correctors_per_step"]

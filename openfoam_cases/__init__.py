@@ -24,7 +24,7 @@ from .case import FluidCase
 from .checkmesh import MeshReport, check_mesh
 from .foam import FoamError, have_openfoam
 from .prescribed import PrescribedResult, TravellingWave, run_prescribed
-from .run import Exchange, FluidDiverged, FluidFailed, FluidRun, Timings
+from .run import Exchange, FluidDiverged, FluidFailed, FluidOptions, FluidRun, Timings
 from .shim import build_shim, find_shim
 
 __all__ = [
@@ -33,6 +33,7 @@ __all__ = [
     "FluidCase",
     "FluidDiverged",
     "FluidFailed",
+    "FluidOptions",
     "FluidRun",
     "FoamError",
     "MeshReport",

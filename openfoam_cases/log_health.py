@@ -31,13 +31,14 @@ class LogHealth:
     found, kind "fatal" or "diverged" (a blown-up solution or a folded mesh), or None.
     The largest Courant number and continuity error seen are kept."""
 
-    def __init__(self, log_path: Path, max_courant: float, max_continuity: float):
+    def __init__(self, log_path: Path, max_courant: float, max_continuity: float, start: int = 0):
+        """``start``: the byte offset where the scan begins (a log's tail)."""
         self.log_path = Path(log_path)
         self.max_courant = max_courant
         self.max_continuity = max_continuity
         self.max_courant_seen = 0.0
         self.max_continuity_seen = 0.0
-        self._pos = 0
+        self._pos = int(start)
 
     def scan(self) -> tuple[str, str] | None:
         try:

@@ -18,16 +18,10 @@ its end time.
 
 from __future__ import annotations
 
-import ctypes
-import os
 import shutil
-import signal
-import subprocess
 import time
-import weakref
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import IO
 
 import numpy as np
 from foamlib import FoamCase, FoamFile
@@ -35,21 +29,23 @@ from foamlib import FoamCase, FoamFile
 from .case import FluidCase
 from .comms_place import comms_mode, place_comms, release_comms
 from .exchange import ExchangeTimeout, FileExchange
-from .foam import FoamError, foam_env, log_tail
+from .foam import FoamError, log_tail
 from .log_health import LogHealth, fatal_message
 from .lumped_point import format_positions
-from .parallel import (
-    decompose,
-    decomposed_parts,
-    gather_times,
-    mpi_command,
-    remove_decomposition,
-    undecompose,
-)
+from .parallel import decompose, decomposed_parts, gather_times, remove_decomposition, undecompose
+from .process import FoamProcess, ProcessEnded
 from .shim import find_shim, warn_no_shim
 from .traction import TractionSampler
 
-__all__ = ["FluidRun", "Exchange", "Timings", "FluidFailed", "FluidDiverged"]
+__all__ = [
+    "FluidRun",
+    "FluidOptions",
+    "prepare_case",
+    "Exchange",
+    "Timings",
+    "FluidFailed",
+    "FluidDiverged",
+]
 
 
 class FluidFailed(FoamError):
@@ -120,39 +116,12 @@ class Timings:
         }
 
 
-def _die_with_parent() -> None:  # pragma: no cover - runs in the child
-    """Child side of Popen: get SIGTERM when the Python process dies (Linux prctl)."""
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
+@dataclass(frozen=True)
+class FluidOptions:
+    """How a :class:`FluidRun` runs its case.
 
-
-def _stop(proc: subprocess.Popen, grace: float = 5.0) -> None:
-    """Terminate ``proc`` and its process group, then kill it if it lingers."""
-    if proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, signal.SIGTERM)
-    except ProcessLookupError:
-        return
-    try:
-        proc.wait(timeout=grace)
-    except subprocess.TimeoutExpired:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
-
-
-class FluidRun:
-    """Owner of one pimpleFoam process on a case built for the coupling.
-
-    Parameters
+    Attributes
     ----------
-    case : case directory (or :class:`FluidCase`)
     end_time : simulation end, s (default: as in system/controlDict)
     n_outer : maximum outer correctors per step (default: as in system/fvSolution)
     clean : remove time directories after 0 and postProcessing/ before starting
@@ -160,48 +129,79 @@ class FluidRun:
     max_courant : Courant number beyond which the run counts as diverged
     max_continuity : "sum local" continuity error beyond which it counts as diverged
     use_shim : preload the poll shim (``None``: when it is built; warns once if not)
-    log : pimpleFoam's log (default: ``<case>/log.pimpleFoam``)
-    wrapper : command prepended to pimpleFoam's (e.g. ``["strace", ...]`` to trace it)
-    processes : pimpleFoam's MPI ranks (1: serial); the case is decomposed along the channel
-        and its times reconstructed at the end (see :mod:`openfoam_cases.parallel`)
-    application : the OpenFOAM solver (``moveDynamicMesh`` moves the mesh alone)
+    log : the solver's log (default: ``<case>/log.pimpleFoam``)
     comms : exchange directory: "case" (``<case>/comms``), "memory" (a fresh directory in
         /dev/shm, removed at the end; a rename on ext4 costs about a millisecond, on tmpfs
         a tenth of that), or "auto" (memory when /dev/shm is writable)
+    wrapper : command prepended to the solver's (e.g. ``["strace", ...]`` to trace it)
+    processes : the solver's MPI ranks (1: serial); the case is decomposed along the
+        channel and its times reconstructed at the end (see :mod:`openfoam_cases.parallel`)
+    application : the OpenFOAM solver (``moveDynamicMesh`` moves the mesh alone)
+    """
+
+    end_time: float | None = None
+    n_outer: int | None = None
+    clean: bool = True
+    timeout: float = 3600.0
+    max_courant: float = 50.0
+    max_continuity: float = 1e-2
+    use_shim: bool | None = None
+    log: str | Path | None = None
+    comms: str = "auto"
+    wrapper: tuple[str, ...] = ()
+    processes: int = 1
+    application: str = "pimpleFoam"
+
+    def __post_init__(self):
+        if self.processes < 1:
+            raise ValueError(f"processes: {self.processes}: at least 1")
+        comms_mode(self.comms)  # a wrong name fails here, not at the start
+
+
+def prepare_case(path: Path, options: FluidOptions, timeout: float, shim: bool) -> Path:
+    """The case made ready for a run: earlier output removed (``clean``), decomposed for
+    the ranks (or brought back for a serial run), end time and outer correctors set, the
+    exchange folder placed. Returns the exchange folder."""
+    if options.clean:
+        for d in FoamCase(path):
+            if d.time > 0:
+                shutil.rmtree(d.path)
+        shutil.rmtree(path / "postProcessing", ignore_errors=True)
+        remove_decomposition(path)
+    parts = decomposed_parts(path)
+    if options.processes > 1 and parts != options.processes:
+        decompose(path, options.processes)
+    elif options.processes == 1 and parts:  # a parallel run resumed serially
+        undecompose(path)
+    if options.end_time is not None:
+        with FoamFile(path / "system/controlDict") as f:
+            f["endTime"] = float(options.end_time)
+    if options.n_outer is not None:
+        with FoamFile(path / "system/fvSolution") as f:
+            f["PIMPLE"]["nOuterCorrectors"] = int(options.n_outer)
+    return place_comms(path, comms_mode(options.comms), timeout, shim)
+
+
+class FluidRun:
+    """One running OpenFOAM solver on a case built for the coupling, and the exchange with
+    it: what it hands over (forces, traction), what it is sent (the motion), the time
+    each part takes, and the log's health.
+
+    ``FluidRun(case, options)`` or ``FluidRun(case, end_time=..., ...)`` with the fields
+    of :class:`FluidOptions` as keywords (they change ``options``).
     """
 
     def __init__(
-        self,
-        case: str | Path | FluidCase,
-        *,
-        end_time: float | None = None,
-        n_outer: int | None = None,
-        clean: bool = True,
-        timeout: float = 3600.0,
-        max_courant: float = 50.0,
-        max_continuity: float = 1e-2,
-        use_shim: bool | None = None,
-        log: str | Path | None = None,
-        comms: str = "auto",
-        wrapper: list[str] | None = None,
-        processes: int = 1,
-        application: str = "pimpleFoam",
+        self, case: str | Path | FluidCase, options: FluidOptions | None = None, **changes
     ):
-        if processes < 1:
-            raise ValueError(f"processes: {processes}: at least 1")
-        self.processes = int(processes)
-        self.application = application
+        self.options = replace(options or FluidOptions(), **changes)
+        o = self.options
         self.case = case if isinstance(case, FluidCase) else FluidCase(case)
         m = self.case.manifest
         self.n_points = self.case.n_points
         self.depth = m.depth
         self.centre = m.axis.centre
-        self.end_time = end_time
-        self.n_outer = n_outer
-        self.clean = clean
-        self.timeout = timeout
-        self.max_courant = max_courant
-        self.max_continuity = max_continuity
+        use_shim = o.use_shim
         if use_shim is None:
             use_shim = find_shim() is not None
             if not use_shim:
@@ -209,20 +209,20 @@ class FluidRun:
         self.shim = find_shim() if use_shim else None
         if use_shim and self.shim is None:
             raise FileNotFoundError("use_shim=True but the poll shim is not built")
-        self.log_path = Path(log) if log is not None else self.case.path / "log.pimpleFoam"
-        self.comms_mode = comms_mode(comms)
-        self.wrapper = list(wrapper or [])
+        self.log_path = Path(o.log) if o.log is not None else self.case.path / "log.pimpleFoam"
+        self.comms_mode = comms_mode(o.comms)
         self.exchange = FileExchange(self.case.comms)
         self.timings = Timings()
-        self.proc: subprocess.Popen | None = None
-        self.health = LogHealth(self.log_path, max_courant, max_continuity)
-        self._log_fh: IO[bytes] | None = None
+        self.process = FoamProcess(
+            self.case.path, o.application, self.log_path,
+            processes=o.processes, shim=self.shim, wrapper=list(o.wrapper),
+        )  # fmt: skip
+        self.health = LogHealth(self.log_path, o.max_courant, o.max_continuity)
         self._t_start = 0.0
         self._t_sent: float | None = None
         self._t_read = 0.0
         self._time_index = -1
         self._corrector = 0
-        self._finalizer: weakref.finalize | None = None
         self._points = self.case.rest_points()
         self.traction = (
             TractionSampler(
@@ -231,6 +231,11 @@ class FluidRun:
             if m.viscous_traction
             else None
         )
+
+    @property
+    def proc(self):
+        """The solver's process (None before ``start()``)."""
+        return self.process.proc
 
     def _write_interval(self) -> float | None:
         """The case's field write interval, s (None unless it writes by run time)."""
@@ -249,88 +254,42 @@ class FluidRun:
 
     @property
     def running(self) -> bool:
-        return self.proc is not None and self.proc.poll() is None
-
-    def _prepare(self) -> None:
-        path = self.case.path
-        if self.clean:
-            for d in FoamCase(path):
-                if d.time > 0:
-                    shutil.rmtree(d.path)
-            shutil.rmtree(path / "postProcessing", ignore_errors=True)
-            remove_decomposition(path)
-        parts = decomposed_parts(path)
-        if self.processes > 1 and parts != self.processes:
-            decompose(path, self.processes)
-        elif self.processes == 1 and parts:  # a parallel run resumed serially
-            undecompose(path)
-        if self.end_time is not None:
-            with FoamFile(path / "system/controlDict") as f:
-                f["endTime"] = float(self.end_time)
-        if self.n_outer is not None:
-            with FoamFile(path / "system/fvSolution") as f:
-                f["PIMPLE"]["nOuterCorrectors"] = int(self.n_outer)
-        comms = place_comms(path, self.comms_mode, self.timeout, self.shim is not None)
-        self.exchange = FileExchange(comms)
-        self.exchange.reset()
+        return self.process.running
 
     def start(self) -> None:
-        """Start pimpleFoam on the case (under mpirun with ``processes`` > 1), its output
+        """Start the solver on the case (under mpirun with ``processes`` > 1), its output
         going to the log."""
-        if self.proc is not None:
+        if self.process.proc is not None:
             raise RuntimeError("this FluidRun was already started")
-        exe = shutil.which(self.application)
-        if exe is None:
-            raise FluidFailed(f"{self.application}: not found on PATH")
-        self._prepare()
-        extra = {"PWD": str(self.case.path)}
-        command = [exe, "-case", str(self.case.path)]
-        if self.processes > 1:
-            if shutil.which("mpirun") is None:
-                raise FluidFailed("mpirun: not found on PATH (Debian's openmpi-bin)")
-            # the shim goes to the ranks only (mpirun's own sleeps stay seconds)
-            command = mpi_command(self.processes, command, str(self.shim) if self.shim else None)
-            if os.geteuid() == 0:
-                extra.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-        elif self.shim:
-            extra["LD_PRELOAD"] = str(self.shim)
-        self._log_fh = open(self.log_path, "wb")
-        self._t_start = time.perf_counter()
-        self.proc = subprocess.Popen(
-            [*self.wrapper, *command],
-            cwd=self.case.path,
-            stdout=self._log_fh,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-            env=foam_env(extra),
-            start_new_session=True,  # Ctrl-C reaches us, we stop it cleanly
-            preexec_fn=_die_with_parent,
+        try:
+            self.process.executable()
+        except FoamError as exc:
+            raise FluidFailed(str(exc)) from None
+        comms = prepare_case(
+            self.case.path, self.options, self.options.timeout, self.shim is not None
         )
-        self._finalizer = weakref.finalize(self, _stop, self.proc)
+        self.exchange = FileExchange(comms)
+        self.exchange.reset()
+        self._t_start = time.perf_counter()
+        self.process.start()
 
     def finish(self) -> int | None:
         """Stop the exchange and the process (``status=done``, then terminate if needed).
 
-        Safe to call more than once and after a failure. Returns pimpleFoam's exit code.
+        Safe to call more than once and after a failure. Returns the solver's exit code.
         """
-        if self.proc is None:
+        if self.process.proc is None:
             return None
         try:
             self.exchange.done()
         except OSError:
             pass
-        if self.proc.poll() is None:
-            # pimpleFoam 1912 notes status=done but goes on to its end time: stop it.
-            _stop(self.proc)
-        if self._finalizer is not None:
-            self._finalizer.detach()
-        if self._log_fh is not None:
-            self._log_fh.close()
-            self._log_fh = None
+        # pimpleFoam 1912 notes status=done but goes on to its end time: stop it.
+        code = self.process.stop()
         release_comms(self.case.path, self.exchange.comms, self.comms_mode)
-        if self.processes > 1:
+        if self.options.processes > 1:
             gather_times(self.case.path)  # the case folder holds every written time
-        return self.proc.returncode
+        return code
 
     # -- health -----------------------------------------------------------------------
     def _fail(self, cls: type[FluidFailed], message: str) -> None:
@@ -341,7 +300,7 @@ class FluidRun:
         raise cls(message, self.log_path, log_tail(self.log_path))
 
     def _scan_log(self) -> None:
-        """Read what pimpleFoam logged since the last call and stop on trouble."""
+        """Read what the solver logged since the last call and stop on trouble."""
         problem = self.health.scan()
         if problem is not None:
             kind, message = problem
@@ -357,22 +316,14 @@ class FluidRun:
         return self.health.max_continuity_seen
 
     def _alive(self) -> None:
-        assert self.proc is not None
-        if self.proc.poll() is not None:
+        try:
+            self.process.check()
+        except ProcessEnded as ended:
             self._scan_log()
-            code = self.proc.returncode
-            if code != 0:
-                why = f"exited with code {code}"
-                if code < 0:
-                    try:
-                        why = f"was killed by {signal.Signals(-code).name}"
-                    except ValueError:
-                        pass
-                    if code == -signal.SIGFPE:
-                        why += " (floating-point exception in the solution: it diverged)"
-                cls = FluidDiverged if code == -signal.SIGFPE else FluidFailed
-                self._fail(cls, f"pimpleFoam {why}")
-            raise _Ended
+            if ended.why is not None:
+                cls = FluidDiverged if ended.diverged else FluidFailed
+                self._fail(cls, f"{self.options.application} {ended.why}")
+            raise _Ended from None
 
     # -- the exchange -----------------------------------------------------------------
     def wait_forces(self) -> Exchange | None:
@@ -392,7 +343,7 @@ class FluidRun:
             recent = self.timings.per_exchange_fluid[-5:]
             expected = min(recent) - (time.perf_counter() - self._t_sent) if recent else 0.0
             out = self.exchange.wait_forces(
-                alive=self._alive, timeout=self.timeout, expected=max(0.0, expected)
+                alive=self._alive, timeout=self.options.timeout, expected=max(0.0, expected)
             )
         except _Ended:
             self.finish()

@@ -151,6 +151,11 @@ class TractionSampler:
         self._faces = (np.vstack(centres), np.vstack(forces))
         self.time = float(latest.name)
 
+    @property
+    def faces(self) -> int:
+        """Faces in the sample read last (0 before the first)."""
+        return 0 if self._faces is None else int(self._faces[0].shape[0])
+
     def lumped(self, points: np.ndarray) -> np.ndarray:
         """Viscous force at each lumped point, per mesh depth.
 

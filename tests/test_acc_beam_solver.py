@@ -82,7 +82,9 @@ def test_voltage_from_the_record_matches_the_solver_circuit(records, coupling):
     rec = records[coupling]
     theta, c, R = constants(rec)
     assert R == R_LOAD
-    phi = acc.voltage(rec["t"], stations(rec), rec["psi"].T, *ELECTRODE, theta, c, R)
+    phi = acc.voltage(
+        rec["t"], stations(rec), rec["psi"].T, *ELECTRODE, acc.CircuitConstants(theta, c, R)
+    )
     v = rec["voltage"]
     # both solve Eq. 6; they differ by the solver's time discretisation, O((w dt)^2)
     np.testing.assert_allclose(phi, v, rtol=0, atol=1e-3 * np.max(np.abs(v)))

@@ -238,9 +238,16 @@ def test_tip_profile_divides_by_the_range_not_by_the_span_to_the_last_station():
             lambda x, Q, t: acc.averaged_curvatures(x, Q, [[0.3, 0.5], [0.4, 0.4]]),
             r"ranges\[1\]: needs x1 < x2",
         ),
-        (lambda x, Q, t: acc.voltage(t, x, Q, 0.4, 0.4, -5e-3, 2.6e-4, 5e4), r"\[x1, x2\]"),
         (
-            lambda x, Q, t: acc.voltages(t, x, Q, [[0.4, 0.4]], -5e-3, 2.6e-4, 5e4),
+            lambda x, Q, t: acc.voltage(
+                t, x, Q, 0.4, 0.4, acc.CircuitConstants(-5e-3, 2.6e-4, 5e4)
+            ),
+            r"\[x1, x2\]",
+        ),
+        (
+            lambda x, Q, t: acc.voltages(
+                t, x, Q, [[0.4, 0.4]], acc.CircuitConstants(-5e-3, 2.6e-4, 5e4)
+            ),
             r"ranges\[0\]: needs x1 < x2",
         ),
         (

@@ -24,7 +24,9 @@ def harmonic_peak(shape_diff, length, w, c, R):
 def test_exact_optimum_matches_the_harmonic_solution_for_every_pair():
     t, x, Q, shape = harmonic_field()
     c, R, w = 1e-3, 50.0, 2 * np.pi * 5.0  # w tau from 0.04 to 1.6 over the pair lengths
-    ex = acc.exact_optimum(t, x, Q, acc.CircuitConstants(THETA, c, R), rtol=5e-4)
+    ex = acc.exact_optimum(
+        t, x, Q, acc.CircuitConstants(THETA, c, R), steady=acc.SteadyTest(rtol=5e-4)
+    )
     i = np.searchsorted(x, ex.x1)
     j = np.searchsorted(x, ex.x2)
     assert ex.x1.size == 41 * 40 // 2 and np.all(ex.steady)
@@ -42,7 +44,7 @@ def loop_exact(t, x, Q, c, R, period, min_length=0.0):
         for j in range(i + 1, len(x)):
             if x[j] - x[i] < min_length:
                 continue
-            phi = acc.voltage(t, x, Q, x[i], x[j], THETA, c, R)
+            phi = acc.voltage(t, x, Q, x[i], x[j], acc.CircuitConstants(THETA, c, R))
             v = acc.steady_peak(t, phi, period=period)
             p = acc.mean_power(t, phi, R, period=period)
             out[(x[i], x[j])] = (v, p)

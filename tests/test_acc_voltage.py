@@ -137,9 +137,11 @@ def test_voltages_equal_single_voltage_calls():
         x, t, clamp_x=0.12, length=0.58, amplitudes=[0.02, 0.01], phases=[0.0, 1.0], frequency=6.0
     )
     ranges = np.array([[0.12, 0.7], [0.3, 0.4], [0.305, 0.407], [0.5, 0.6], [0.3, 0.4]])
-    many = acc.voltages(t, x, Q, ranges, THETA, C, R)
+    many = acc.voltages(t, x, Q, ranges, acc.CircuitConstants(THETA, C, R))
     for k, (a, b) in enumerate(ranges):
-        np.testing.assert_allclose(many[k], acc.voltage(t, x, Q, a, b, THETA, C, R), rtol=1e-12)
+        np.testing.assert_allclose(
+            many[k], acc.voltage(t, x, Q, a, b, acc.CircuitConstants(THETA, C, R)), rtol=1e-12
+        )
     # and with the difference taken by hand
     dpsi = np.array(
         [np.interp(0.407, x, Q[:, k]) - np.interp(0.305, x, Q[:, k]) for k in range(t.size)]

@@ -112,7 +112,6 @@ class _BeamSide:
     iface: InterfaceMap
     recorder: Recorder
     accelerator: Accelerator
-    result: object = None  # the recorded result, once the run ended
 
     @classmethod
     def start(cls, scene: Scene, case, checkpoint, warm, warm_scene) -> _BeamSide:
@@ -177,10 +176,9 @@ def _stopped(exc: Exception, scene: Scene, out_dir: Path, beam, recorder) -> Run
     return RunStopped("\n".join(lines))
 
 
-def _summary(side: _BeamSide, scene, out_dir, driver, fluid, case, checkpoint, wall) -> dict:
-    """beam.npz, coupling.csv and the summary of a run that ended (its end still to say)."""
-    result = side.recorder.result(scene, side.model.electrode is not None, {})
-    side.result = result
+def _summary(result, side: _BeamSide, scene, out_dir, driver, fluid, case, checkpoint, wall):
+    """coupling.csv and the summary of a run that ended with the recorded ``result`` (its
+    end still to say)."""
     warm = out_dir / WARM_START
     summary = {
         "analysis": "fsi",
@@ -205,7 +203,7 @@ def _summary(side: _BeamSide, scene, out_dir, driver, fluid, case, checkpoint, w
     return summary
 
 
-def _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time) -> None:
+def _judge_outcome(summary, result, side, scene, out_dir, ended, since, cap, end_time) -> None:
     """What the motion did (summary["outcome"]); beam.npz, with the no-flutter mark the
     criterion reads; for a run its cap ended, the history that the workflow keeps."""
     settle = scene.time.settle
@@ -215,7 +213,6 @@ def _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time) -
     if ended == NO_FLUTTER:
         outcome["kind"] = "decaying"
     summary["outcome"] = outcome
-    result = side.result
     arrays = result.arrays()
     if ended == NO_FLUTTER:  # the criterion then ranks nothing: every range harvests 0 V
         arrays["outcome"] = np.array(NO_FLUTTER)
@@ -350,9 +347,10 @@ def run_fsi(
         bar.close()
     wall = time.perf_counter() - tic
 
-    summary = _summary(side, scene, out_dir, driver, fluid, case, checkpoint, wall)
+    result = side.recorder.result(scene, side.model.electrode is not None, {})
+    summary = _summary(result, side, scene, out_dir, driver, fluid, case, checkpoint, wall)
     summary["stopped"] = ended or cap  # limit cycle or no flutter (time.settle), or the cap
-    _judge_outcome(summary, side, scene, out_dir, ended, since, cap, end_time)
+    _judge_outcome(summary, result, side, scene, out_dir, ended, since, cap, end_time)
     final = shown.report(beam.checkpoint(), recorder, model, driver, status=summary["stopped"])
     if not progress:
         print(f"ended: {summary['stopped']} | " + RunProgress.line(final), flush=True)

@@ -61,6 +61,7 @@ def snapshots_figure(rec, summary, path):
 def voltage_figure(rec, summary, choices, path):
     """One-way voltage against time over the last three periods: full coverage, and the
     ACC and best ranges of each study (exact circuit solution on the recorded psi)."""
+    from acc.params import CircuitConstants
     from acc.voltage import voltages
 
     t = rec["t"]
@@ -71,9 +72,9 @@ def voltage_figure(rec, summary, choices, path):
             ranges.append((r["x1_m"], r["x2_m"]))
             labels.append(f"{study} {name} [{r['x1_m']:.3f}, {r['x2_m']:.3f}] m")
     _, T = last_period(t, summary)
-    phi = voltages(t, rec["axial"], rec["psi"].T, np.array(ranges), float(rec["theta"]),
-                   float(rec["capacitance_per_length"]), float(rec["resistance"]),
-                   period=T)  # fmt: skip
+    circuit = CircuitConstants(float(rec["theta"]), float(rec["capacitance_per_length"]),
+                               float(rec["resistance"]))  # fmt: skip
+    phi = voltages(t, rec["axial"], rec["psi"].T, np.array(ranges), circuit, period=T)
     k = t >= t[-1] - 3 * T
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
     for y, label in zip(phi, labels, strict=True):
