@@ -1,0 +1,286 @@
+/*---------------------------------------------------------------------------*\
+    peh-acc: rbfBeamDisplacement, see the header.
+\*---------------------------------------------------------------------------*/
+
+#include "rbfBeamDisplacementMotionSolver.H"
+#include "addToRunTimeSelectionTable.H"
+#include "boundBox.H"
+#include "HashSet.H"
+
+namespace Foam
+{
+    defineTypeNameAndDebug(rbfBeamDisplacementMotionSolver, 0);
+    addToRunTimeSelectionTable
+    (
+        motionSolver,
+        rbfBeamDisplacementMotionSolver,
+        dictionary
+    );
+    addToRunTimeSelectionTable
+    (
+        displacementMotionSolver,
+        rbfBeamDisplacementMotionSolver,
+        displacement
+    );
+}
+
+
+Foam::scalar Foam::rbfBeamDisplacementMotionSolver::phi(const scalar r)
+{
+    return r > VSMALL ? r*r*Foam::log(r) : 0;
+}
+
+
+namespace
+{
+    // The mesh points of the named patches
+    Foam::labelList patchPoints
+    (
+        const Foam::polyMesh& mesh,
+        const Foam::wordList& names,
+        const Foam::word& key
+    )
+    {
+        using namespace Foam;
+        DynamicList<label> out;
+        for (const word& name : names)
+        {
+            const label id = mesh.boundaryMesh().findPatchID(name);
+            if (id < 0)
+            {
+                FatalErrorInFunction
+                    << key << ": no patch " << name << " in the mesh; patches are "
+                    << mesh.boundaryMesh().names() << exit(FatalError);
+            }
+            out.append(mesh.boundaryMesh()[id].meshPoints());
+        }
+        return labelList(std::move(out));
+    }
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::selectControls
+(
+    const dictionary& coeffs
+)
+{
+    const Vector<label>& D = mesh().geometricD();
+    label iz = -1, found = 0;
+    for (direction d = 0; d < vector::nComponents; ++d)
+    {
+        if (D[d] < 0) { iz = d; }
+        else if (found++ == 0) { ia_ = d; }
+        else { ib_ = d; }
+    }
+    if (iz < 0 || found != 2)
+    {
+        FatalErrorInFunction
+            << "rbfBeamDisplacement: a 2-D case is needed (one empty direction); "
+            << "this mesh solves " << mesh().solutionD() << exit(FatalError);
+    }
+    const boundBox bb(points0(), true);
+    const scalar zMid = 0.5*(bb.min()[iz] + bb.max()[iz]);
+
+    const labelList moving
+    (
+        patchPoints(mesh(), coeffs.get<wordList>("movingPatches"), "movingPatches")
+    );
+    const labelList fixed
+    (
+        patchPoints(mesh(), coeffs.get<wordList>("fixedPatches"), "fixedPatches")
+    );
+    const label stride = coeffs.lookupOrDefault<label>("fixedStride", 2);
+    if (stride < 1)
+    {
+        FatalErrorInFunction
+            << "fixedStride: " << stride << ": at least 1" << exit(FatalError);
+    }
+
+    // one plane of the 2-D mesh; moving points first (a point on both moves)
+    labelHashSet seen;
+    DynamicList<label> controls;
+    for (const label p : moving)
+    {
+        if (points0()[p][iz] < zMid && seen.insert(p)) { controls.append(p); }
+    }
+    label k = 0;
+    for (const label p : fixed)
+    {
+        if (points0()[p][iz] < zMid && !seen.found(p))
+        {
+            seen.insert(p);
+            if (k++ % stride == 0) { controls.append(p); }
+        }
+    }
+    controlPoints_.transfer(controls);
+    valuedPoints_ = moving;
+    valuedPoints_.append(fixed);
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::factorise()
+{
+    // every rank's control points, in rank order, the same on every rank
+    List<pointField> all(Pstream::nProcs());
+    all[Pstream::myProcNo()] = pointField(points0(), controlPoints_);
+    Pstream::gatherList(all);
+    Pstream::scatterList(all);
+    rankSizes_.setSize(all.size());
+    DynamicList<point> unique;
+    forAll(all, proci)
+    {
+        rankSizes_[proci] = all[proci].size();
+        for (const point& p : all[proci]) { unique.append(p); }
+    }
+
+    const boundBox bb(unique, false);
+    centre_ = bb.centre();
+    scale_ = max(bb.mag(), SMALL);
+    const label n = unique.size();
+    if (n < 4)
+    {
+        FatalErrorInFunction
+            << "rbfBeamDisplacement: " << n << " control points; the moving and "
+            << "fixed patches hold too few points" << exit(FatalError);
+    }
+
+    auto ab = [this](const point& p)
+    {
+        return Vector2D<scalar>
+        (
+            (p[ia_] - centre_[ia_])/scale_, (p[ib_] - centre_[ib_])/scale_
+        );
+    };
+
+    // Duplicates (a point on two ranks' processor patches) would make the
+    // matrix singular: a duplicate gets the identity row (its weight zero)
+    lu_.setSize(n + 3);
+    lu_ = Zero;
+    List<Vector2D<scalar>> c(n);
+    forAll(c, i) { c[i] = ab(unique[i]); }
+    duplicate_.setSize(n, false);
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < i && !duplicate_[i]; ++j)
+        {
+            duplicate_[i] = !duplicate_[j] && mag(c[i] - c[j]) < 1e-9;
+        }
+    }
+    for (label i = 0; i < n; ++i)
+    {
+        if (duplicate_[i])
+        {
+            lu_(i, i) = 1;
+            continue;
+        }
+        for (label j = 0; j < n; ++j)
+        {
+            if (!duplicate_[j]) { lu_(i, j) = phi(mag(c[i] - c[j])); }
+        }
+        lu_(i, n) = lu_(n, i) = 1;
+        lu_(i, n + 1) = lu_(n + 1, i) = c[i].x();
+        lu_(i, n + 2) = lu_(n + 2, i) = c[i].y();
+    }
+    pivots_.setSize(n + 3);
+    LUDecompose(lu_, pivots_);
+
+    const pointField& p0 = points0();
+    basis_.setSize(p0.size(), n + 3);
+    forAll(p0, pi)
+    {
+        const Vector2D<scalar> x(ab(p0[pi]));
+        for (label j = 0; j < n; ++j)
+        {
+            basis_(pi, j) = duplicate_[j] ? 0 : phi(mag(x - c[j]));
+        }
+        basis_(pi, n) = 1;
+        basis_(pi, n + 1) = x.x();
+        basis_(pi, n + 2) = x.y();
+    }
+    Info<< "rbfBeamDisplacement: " << n << " control points, basis of "
+        << p0.size() << " points" << endl;
+}
+
+
+Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
+(
+    const polyMesh& mesh,
+    const IOdictionary& dict
+)
+:
+    displacementMotionSolver(mesh, dict, typeName),
+    ia_(0),
+    ib_(1),
+    centre_(Zero),
+    scale_(1)
+{
+    selectControls(coeffDict());
+    factorise();
+}
+
+
+Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
+(
+    const polyMesh& mesh,
+    const IOdictionary& dict,
+    const pointVectorField& pointDisplacement,
+    const pointIOField& points0
+)
+:
+    displacementMotionSolver(mesh, dict, pointDisplacement, points0, typeName),
+    ia_(0),
+    ib_(1),
+    centre_(Zero),
+    scale_(1)
+{
+    selectControls(coeffDict());
+    factorise();
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::solve()
+{
+    // The patches' conditions once a solve (a lumped point condition exchanges
+    // with the structure here), their values into the field
+    pointDisplacement_.boundaryFieldRef().updateCoeffs();
+    pointDisplacement_.correctBoundaryConditions();
+    vectorField& disp = pointDisplacement_.primitiveFieldRef();
+
+    List<vectorField> all(Pstream::nProcs());
+    all[Pstream::myProcNo()] = vectorField(disp, controlPoints_);
+    Pstream::gatherList(all);
+    Pstream::scatterList(all);
+    const label n = lu_.m() - 3;
+    List<vector> w(n + 3, Zero);
+    label k = 0;
+    for (const vectorField& part : all)
+    {
+        for (const vector& d : part) { w[k++] = d; }
+    }
+    LUBacksubstitute(lu_, pivots_, w);
+
+    // every point but those of the patches with their own values
+    const vectorField kept(disp);
+    forAll(disp, pi)
+    {
+        vector d(Zero);
+        for (label j = 0; j < n + 3; ++j)
+        {
+            d += basis_(pi, j)*w[j];
+        }
+        disp[pi] = d;
+    }
+    for (const label p : valuedPoints_)
+    {
+        disp[p] = kept[p];
+    }
+}
+
+
+Foam::tmp<Foam::pointField>
+Foam::rbfBeamDisplacementMotionSolver::curPoints() const
+{
+    tmp<pointField> tcur(points0() + pointDisplacement_.primitiveField());
+    twoDCorrectPoints(tcur.ref());
+    return tcur;
+}
