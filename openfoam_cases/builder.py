@@ -29,6 +29,7 @@ from peh_scene.fluid import Fluid
 from .case import MANIFEST_NAME, FluidCase, Manifest
 from .case_setup import (
     HELD_STILL,
+    MOTION_RESIDUAL,
     BuildError,
     forces_function,
     opened_case,
@@ -222,7 +223,8 @@ def write_solver_controls(case: Path, fluid: Fluid) -> None:
         for field in ("p", "U"):
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
             pimple["residualControl"][field]["relTol"] = float(fluid.outer_relative_tolerance)
-        pimple["residualControl"]["cellDisplacement"] = dict(HELD_STILL)
+        for name in MOTION_RESIDUAL.values():  # only the motion's own is ever solved
+            pimple["residualControl"][name] = dict(HELD_STILL)
         solvers = f["solvers"]
         solvers['"pcorr.*"']["tolerance"] = float(fluid.mesh_flux_tolerance)
         for name in ("p", "pFinal"):

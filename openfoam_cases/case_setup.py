@@ -95,8 +95,16 @@ def forces_function(patches: list[str], rho: float, cofr: tuple[float, float, fl
     }
 
 
-#: fluid.mesh_motion -> OpenFOAM motion solver (both solve for cellDisplacement)
-MOTION_SOLVERS = {"laplacian": "displacementLaplacian", "sbr_stress": "displacementSBRStress"}
+#: fluid.mesh_motion -> motion solver: the two stock ones solve for cellDisplacement; rbf
+#: is our own (openfoam_cases.foam_lib), which records its own residual as rbfMotion
+MOTION_SOLVERS = {
+    "laplacian": "displacementLaplacian",
+    "sbr_stress": "displacementSBRStress",
+    "rbf": "rbfBeamDisplacement",
+}
+#: the residualControl entry that holds a step open while the interface moves
+MOTION_RESIDUAL = {"laplacian": "cellDisplacement", "sbr_stress": "cellDisplacement",
+                   "rbf": "rbfMotion"}  # fmt: skip
 
 
 def write_coupling(
@@ -109,11 +117,26 @@ def write_coupling(
 ) -> None:
     """What any case needs to move with the beam: motion solver, coupler, comms dir."""
     solver = MOTION_SOLVERS[mesh_motion]
+    libs = ["fvMotionSolvers"]
+    coeffs: dict[str, Any] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
+    if mesh_motion == "rbf":
+        from .foam_lib import LibraryError, find_library
+
+        lib = find_library()
+        if lib is None:
+            raise LibraryError(
+                "fluid.mesh_motion: rbf needs our OpenFOAM library, which is not built: "
+                "run 'python -m openfoam_cases build-library' (bash .ci/setup does)"
+            )
+        libs.append(f'"{lib}"')
+        fixed = [n for n, kind in patch_types(case).items()
+                 if n not in beam_patches and kind not in CONSTRAINT_TYPES]  # fmt: skip
+        coeffs = {"movingPatches": list(beam_patches), "fixedPatches": fixed, "fixedStride": 2}
     with FoamFile(case / "constant/dynamicMeshDict") as f:
         f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
-        f["motionSolverLibs"] = ["fvMotionSolvers"]
+        f["motionSolverLibs"] = libs
         f["solver"] = solver
-        f[f"{solver}Coeffs"] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
+        f[f"{solver}Coeffs"] = coeffs
     write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
     write_point_displacement(case, beam_patches)
     (case / "comms").mkdir(exist_ok=True)

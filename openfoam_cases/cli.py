@@ -1,4 +1,5 @@
-"""Command line: ``python -m openfoam_cases {build, build-shim, check-mesh, prescribed}``."""
+"""Command line: ``python -m openfoam_cases {build, build-shim, build-library, check-mesh,
+prescribed}``."""
 
 from __future__ import annotations
 
@@ -43,6 +44,22 @@ def _build_shim(args: argparse.Namespace) -> int:
         path = build_shim(Path(args.out) if args.out else None)
     except ShimError as exc:
         _say(f"build-shim: {exc}")
+        return 1
+    print(path)
+    return 0
+
+
+def _build_library(args: argparse.Namespace) -> int:
+    from .foam_lib import LibraryError, build_library, find_library
+
+    found = find_library()
+    if found is not None and not args.force:
+        print(found)
+        return 0
+    try:
+        path = build_library(Path(args.source) if args.source else None)
+    except LibraryError as exc:
+        _say(f"build-library: {exc}")
         return 1
     print(path)
     return 0
@@ -126,6 +143,17 @@ def main(argv: list[str] | None = None) -> int:
     s = sub.add_parser("build-shim", help="compile the poll shim (sleep in ms) for LD_PRELOAD")
     s.add_argument("--out", default=None, help="shared object path (default: ~/.cache/peh-acc)")
     s.set_defaults(func=_build_shim)
+
+    lib = sub.add_parser(
+        "build-library",
+        help="build our OpenFOAM library (the rbf mesh motion) against Debian's OpenFOAM "
+        "1912 source tree; cached by a hash of its sources",
+    )
+    lib.add_argument("--source", default=None,
+                     help="OpenFOAM v1912 source tree (default: $PEH_ACC_FOAM_SRC, or the one "
+                     "bash .ci/setup fetches into ~/.cache/peh-acc/openfoam-src)")  # fmt: skip
+    lib.add_argument("--force", action="store_true", help="build even when it is cached")
+    lib.set_defaults(func=_build_library)
 
     c = sub.add_parser("check-mesh", help="run checkMesh and summarise")
     c.add_argument("case")

@@ -22,7 +22,14 @@ from peh_io import atomic_dir
 from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
-from .case_setup import HELD_STILL, BuildError, forces_function, opened_case, write_coupling
+from .case_setup import (
+    HELD_STILL,
+    MOTION_RESIDUAL,
+    BuildError,
+    forces_function,
+    opened_case,
+    write_coupling,
+)
 from .checkmesh import check_mesh
 from .foam import run_utility
 from .lumped_point import LumpedAxis, lumped_locations
@@ -128,7 +135,8 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
                 "relTol": float(fluid.outer_relative_tolerance),
             }
             pimple["residualControl"] = {"p": dict(tol), "U": dict(tol)}
-        pimple["residualControl"]["cellDisplacement"] = dict(HELD_STILL)
+        for name in MOTION_RESIDUAL.values():  # only the motion's own is ever solved
+            pimple["residualControl"][name] = dict(HELD_STILL)
     with FoamFieldFile(case / "0/U") as f:
         for name in beams:
             f["boundaryField"][name] = {"type": "movingWallVelocity", "value": [0.0, 0.0, 0.0]}

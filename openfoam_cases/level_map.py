@@ -33,7 +33,7 @@ from .foam import FoamError, run_utility, time_directories
 from .run import FluidRun
 from .traction import SAMPLER
 
-__all__ = ["map_flow_onto", "RAMP_STEPS", "HOLD_STEPS"]
+__all__ = ["map_flow_onto", "move_mesh_to", "RAMP_STEPS", "HOLD_STEPS"]
 
 #: steps over which the lumped points are ramped from rest to the source's interface, and
 #: steps they are then held still (the Laplacian's solution and a still mesh flux)
@@ -72,7 +72,7 @@ def map_flow_onto(
             f"level map: {src_time} holds no {' or '.join(missing or MAPPED)} to map from"
         )
     points, angles = np.asarray(points, float), np.asarray(angles, float)
-    moved = _move_mesh(case, points, angles, say)
+    moved = move_mesh_to(case, points, angles, say)
     target = path / source_time
     moved.rename(target)
     _set_time(target, float(source_time))
@@ -91,8 +91,10 @@ def map_flow_onto(
     return target
 
 
-def _move_mesh(case: FluidCase, points, angles, say) -> Path:
-    """Move the mesh of ``case`` to the given lumped points; returns the written time."""
+def move_mesh_to(case: FluidCase, points, angles, say=None) -> Path:
+    """Move the mesh of ``case`` (a fresh case) to the lumped points ``points`` (n, 2) and
+    ``angles`` (n,), with no flow: ramped from rest, then held. Returns the written time
+    (its mesh the moved one). Also the test bed of a mesh motion at a given shape."""
     path = case.path
     control = path / "system/controlDict"
     kept = control.read_bytes()

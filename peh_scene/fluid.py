@@ -133,12 +133,15 @@ class Fluid(_Section):
         description="lumped points along the beam (none: beam nodes thinned to at most one per "
         "two fluid cells along the beam)",
     )
-    mesh_motion: Literal["laplacian", "sbr_stress"] = Field(
+    mesh_motion: Literal["laplacian", "sbr_stress", "rbf"] = Field(
         default="laplacian",
-        description="mesh motion solver, both with quadratic inverse-distance diffusivity "
-        "from the beam: displacementLaplacian, or displacementSBRStress (keeps the mesh "
+        description="mesh motion solver: displacementLaplacian or displacementSBRStress, "
+        "both with quadratic inverse-distance diffusivity from the beam (SBR keeps the mesh "
         "valid at larger tip rotations, but its explicit part moves the mesh again on every "
-        "outer corrector, so PIMPLE's residuals stall: up to outer_correctors a step)",
+        "outer corrector, so PIMPLE's residuals stall: up to outer_correctors a step), or "
+        "rbf: our rbfBeamDisplacement (thin-plate-spline interpolation from the beam's and "
+        "the fixed walls' points; needs the library that 'python -m openfoam_cases "
+        "build-library' builds)",
     )
     viscous_traction: bool = Field(
         default=True,

@@ -216,6 +216,7 @@ Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
 {
     selectControls(coeffDict());
     factorise();
+    makeResidualField();
 }
 
 
@@ -235,6 +236,57 @@ Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
 {
     selectControls(coeffDict());
     factorise();
+    makeResidualField();
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::makeResidualField()
+{
+    if (isA<fvMesh>(mesh()))
+    {
+        const fvMesh& fm = refCast<const fvMesh>(mesh());
+        residualField_.reset
+        (
+            new volScalarField
+            (
+                IOobject
+                (
+                    "rbfMotion", fm.time().timeName(), fm,
+                    IOobject::NO_READ, IOobject::NO_WRITE
+                ),
+                fm,
+                dimensionedScalar(dimless, Zero)
+            )
+        );
+    }
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::recordChange
+(
+    const List<vector>& controls
+)
+{
+    scalar change = 1, size = 0;
+    if (lastControls_.size() == controls.size())
+    {
+        change = 0;
+        forAll(controls, i)
+        {
+            change = max(change, mag(controls[i] - lastControls_[i]));
+            size = max(size, mag(controls[i]));
+        }
+        change /= max(size, SMALL);
+    }
+    lastControls_ = controls;
+    if (residualField_.valid())
+    {
+        refCast<const fvMesh>(mesh()).data::setSolverPerformance
+        (
+            "rbfMotion",
+            SolverPerformance<scalar>("rbf", "rbfMotion", change, change, 0, true)
+        );
+    }
 }
 
 
@@ -257,6 +309,7 @@ void Foam::rbfBeamDisplacementMotionSolver::solve()
     {
         for (const vector& d : part) { w[k++] = d; }
     }
+    recordChange(SubList<vector>(w, n));
     LUBacksubstitute(lu_, pivots_, w);
 
     // every point but those of the patches with their own values

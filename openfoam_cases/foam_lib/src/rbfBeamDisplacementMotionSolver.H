@@ -21,7 +21,9 @@
         }
 
     The boundary points themselves keep their conditions' values. Serial and
-    parallel (the control points are gathered on every rank).
+    parallel (the control points are gathered on every rank). PIMPLE's
+    residualControl may name rbfMotion: the relative change of the control
+    displacements since the previous solve.
 \*---------------------------------------------------------------------------*/
 
 #ifndef rbfBeamDisplacementMotionSolver_H
@@ -29,6 +31,7 @@
 
 #include "displacementMotionSolver.H"
 #include "scalarMatrices.H"
+#include "volFields.H"
 
 namespace Foam
 {
@@ -63,10 +66,21 @@ class rbfBeamDisplacementMotionSolver
     //- Basis at every local point: (nPoints, n + 3)
     scalarRectangularMatrix basis_;
 
+    //- The control displacements of the last solve
+    List<vector> lastControls_;
+
+    //- A field named for PIMPLE's residualControl (rbfMotion): each solve records
+    //  the change of the control displacements since the last solve as its
+    //  residual, so that, as with a Laplacian's cellDisplacement, a step can end
+    //  only once the interface is held still
+    autoPtr<volScalarField> residualField_;
+
     static scalar phi(scalar r);
 
     void selectControls(const dictionary& coeffs);
     void factorise();
+    void recordChange(const List<vector>& controls);
+    void makeResidualField();
 
 public:
 

@@ -1,0 +1,66 @@
+"""Our OpenFOAM library: it builds against Debian's OpenFOAM, loads, and its rbf mesh motion
+holds a tip rotation of 1.5 rad where the stock Laplacian folds the mesh."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from openfoam_cases import build_case
+from openfoam_cases.foam_lib import TYPES, check_library, find_library
+from openfoam_cases.level_map import move_mesh_to
+from openfoam_cases.mesh_quality import mesh_at
+from openfoam_cases.prescribed import TravellingWave, centre_line
+from peh_scene import parse_scene
+
+pytestmark = [
+    pytest.mark.openfoam,
+    pytest.mark.skipif(shutil.which("moveDynamicMesh") is None, reason="OpenFOAM not on PATH"),
+]
+
+
+@pytest.fixture(scope="module")
+def library():
+    path = find_library()
+    if path is None:
+        pytest.fail("our OpenFOAM library is not built: python -m openfoam_cases build-library")
+    return path
+
+
+def test_the_library_links_and_defines_its_types(library):
+    check_library(library)  # raises on an undefined symbol or a missing type name
+    assert all(t.encode() in library.read_bytes() for t in TYPES)
+
+
+def _moved(tmp_path, motion, rotation, deflection):
+    """A coarse-ish channel case moved to a standing wave's peak shape; checkMesh of it."""
+    scene = parse_scene({
+        "beam": {"elements": 20},
+        "time": {"end": 0.01},
+        "fluid": {"cells_along_beam": 24, "dt": 1.0e-3, "mesh_motion": motion},
+    })  # fmt: skip
+    case = build_case(scene, tmp_path / motion)
+    s = np.asarray(case.s)
+    wave = TravellingWave.with_tip(s[-1], deflection, rotation, frequency=10.0)
+    points, angles = centre_line(lambda q: wave.psi(q, 0.025), s, tuple(case.manifest.origin), 0.0)
+    moved = move_mesh_to(case, points, angles)
+    return case, moved, points, mesh_at(case.path, moved.name)
+
+
+def test_rbf_motion_holds_a_tip_rotation_of_1p5_rad_where_the_laplacian_folds(tmp_path, library):
+    # 1.5 rad with 0.2 m of tip deflection in the 0.6 m channel (at 0.15 m the stock motion
+    # holds too: 60 deg against 71)
+    _, _, _, stock = _moved(tmp_path, "laplacian", 1.5, 0.2)
+    case, moved, points, rbf = _moved(tmp_path, "rbf", 1.5, 0.2)
+    assert stock["wrongly_oriented_faces"] > 0
+    assert rbf["wrongly_oriented_faces"] == 0 and rbf["min_volume"] > 0
+    assert rbf["max_non_orthogonality"] < 80
+    # the beam keeps the lumped points' positions: the moved tip is where it was sent
+    import pyvista as pv
+
+    reader = pv.POpenFOAMReader(str(case.path / "case.foam"))
+    reader.set_active_time_value(float(moved.name))
+    reader.enable_all_patch_arrays()
+    beam = reader.read()["boundary"][case.manifest.beam_patches[0]].points[:, :2]
+    tip = beam[np.argmax(np.linalg.norm(beam - case.manifest.origin, axis=1))]
+    assert np.linalg.norm(tip - points[-1]) < 1e-6
