@@ -105,6 +105,9 @@ CANDIDATES: dict[str, dict] = {
         "rel_tol": 0.02,
         "diffusivity": ["exponential", 4.0, "inverseDistance", PATCHES],
     },
+    # our own (openfoam_cases.foam_lib): thin-plate-spline RBF from the beam's and the fixed
+    # walls' points, chosen by the scene (fluid.mesh_motion: rbf)
+    "rbf": {"solver": "rbfBeamDisplacement", "scene": {"mesh_motion": "rbf"}, "diffusivity": []},
     "laplacian_rel0.02": {
         "solver": "displacementLaplacian",
         "rel_tol": 0.02,
@@ -117,12 +120,19 @@ def configure(case: Path, spec: dict, beam_patches: list[str]) -> None:
     """Motion solver, diffusivity and the outer loop's relative tolerance of a built case
     (the diffusivity's distance is to ``beam_patches``, the case's own)."""
     solver = spec["solver"]
+    if "scene" in spec:  # the case was built with this motion
+        _rel_tol(case, spec)
+        return
     with FoamFile(case / "constant/dynamicMeshDict") as f:
         for key in [k for k in f if k.endswith("Coeffs")]:
             del f[key]
         f["solver"] = solver
         d = [list(beam_patches) if v is PATCHES else v for v in spec["diffusivity"]]
         f[f"{solver}Coeffs"] = {"diffusivity": d[0] if len(d) == 1 else tuple(d)}
+    _rel_tol(case, spec)
+
+
+def _rel_tol(case: Path, spec: dict) -> None:
     with FoamFile(case / "system/fvSolution") as f:
         for field in ("p", "U"):
             f["PIMPLE"]["residualControl"][field]["relTol"] = float(spec.get("rel_tol", 0.0))
@@ -162,10 +172,12 @@ def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
                 "outer_tolerance": args.tolerance,
                 "write_interval": args.write_interval,
                 "flag_thickness": args.thickness,
+                "mesh": args.mesh,
+                **spec.get("scene", {}),
             },
         }
     )
-    case_dir = root / f"{name}_{rotation:g}_t{args.thickness:g}"
+    case_dir = root / f"{name}_{rotation:g}_t{args.thickness:g}_{args.mesh}"
     case = build_case(scene, case_dir, end_time=args.end, overwrite=True)
     configure(case.path, spec, case.manifest.beam_patches)
     ramp = 0.5 / args.frequency
@@ -187,6 +199,7 @@ def run_one(name: str, spec: dict, rotation: float, args, root: Path) -> dict:
         "outer_tolerance": scene.fluid.outer_tolerance,
         "cells": case.manifest.cells,
         "flag_thickness": args.thickness,
+        "mesh": args.mesh,
     }
     tic = time.perf_counter()
     try:
@@ -223,6 +236,7 @@ def _key(row: dict) -> tuple:
         row["dt"],
         row.get("mesh_only", False),
         row.get("flag_thickness", 0.0),
+        row.get("mesh", "coarse"),
     )
 
 
@@ -231,6 +245,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="*", default=None, help="candidate names (default: all)")
     ap.add_argument("--rotations", nargs="*", type=float, default=[1.5])
     ap.add_argument("--deflection", type=float, default=0.2, help="tip deflection, m")
+    ap.add_argument("--mesh", default="coarse", choices=["coarse", "medium", "fine"],
+                    help="mesh level of the channel")  # fmt: skip
     ap.add_argument("--frequency", type=float, default=10.0, help="Hz")
     ap.add_argument("--end", type=float, default=0.13, help="s")
     ap.add_argument("--dt", type=float, default=5e-4, help="s")
@@ -273,7 +289,8 @@ def main(argv: list[str] | None = None) -> int:
             out = {
                 "machine": platform.node(),
                 "python": sys.version.split()[0],
-                "test_bed": "channel coarse, standing wave TravellingWave.with_tip, "
+                "test_bed": "channel at the row's mesh level (coarse where none is given), "
+                "standing wave TravellingWave.with_tip, "
                 "interface held within each step",
                 "runs": sorted(runs.values(), key=_key),
             }
