@@ -220,7 +220,26 @@ def outcome_v6() -> str:
     )
 
 
+def static_motion() -> str:
+    """Worst non-orthogonality (wrongly oriented faces) per motion, level and shape."""
+    rows = _load("mesh_motion_static.json")["rows"]
+    shapes = sorted({(r["tip_rotation"], r["tip_deflection"]) for r in rows})
+    cells = {}
+    for r in rows:
+        cell = f"{r['max_non_orthogonality']:.0f} ({r['wrongly_oriented_faces']})"
+        cells.setdefault((r["motion"], r["mesh"], r["cells"]), {})[
+            (r["tip_rotation"], r["tip_deflection"])
+        ] = cell
+    head = ["motion", "mesh (cells)"] + [f"{a:g} rad, {d:g} m" for a, d in shapes]
+    body = [
+        [m, f"{mesh} ({n})", *(v.get(k, "") for k in shapes)]
+        for (m, mesh, n), v in sorted(cells.items(), key=lambda kv: (kv[0][2], kv[0][0]))
+    ]
+    return _md_table(head, body)
+
+
 BLOCKS = {
+    "static_motion": static_motion,
     "accuracy_linear": accuracy_linear,
     "outcome_v6": outcome_v6,
     "accuracy_two_way": accuracy_two_way,
