@@ -47,7 +47,8 @@ NAME = re.compile(r"^(?P<branch>[a-z])_(?P<rest>.+)$")
 
 def _kind(rest: str) -> tuple[str, str | None]:
     """("level", level) for a mesh level, ("step", level) for its step halved or doubled,
-    ("lever", None) for anything else."""
+    ("warm", level) for the level warm-started from a coarser one's limit cycle (its bias
+    against the level from rest), ("lever", None) for anything else."""
     if rest in LEVELS:
         return "level", rest
     if rest.endswith("_cont") and rest[: -len("_cont")] in LEVELS:
@@ -55,6 +56,8 @@ def _kind(rest: str) -> tuple[str, str | None]:
     base, _, tail = rest.rpartition("_")
     if base in LEVELS and tail in ("dt2", "dth"):
         return "step", base
+    if base in LEVELS and tail == "warm":
+        return "warm", base
     return "lever", None
 
 
@@ -161,7 +164,10 @@ def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
     by_name = {r["condition"]: r for r in rows}
     for r in rows:
         base = None
-        if r["kind"] not in ("level", "control"):
+        if r["kind"] == "warm":  # against the same level from rest
+            base = by_name.get(f"{r['branch']}_{r['level']}")
+            r["compared_with"] = base["condition"] if base else None
+        elif r["kind"] not in ("level", "control"):
             # a warm-started run against the same warm start with nothing changed (the
             # control: what the continuation alone moves), else against its source
             src = r.get("warm_start_from")

@@ -96,8 +96,9 @@ def study_table() -> str:
 
 
 def turek_hron() -> str:
-    head = ("case", "mesh", "cells", "rotations, reuse", "amplitude", "error", "frequency",
-            "error", "wall per simulated s", "coupling iterations a step")  # fmt: skip
+    head = ("case", "mesh", "cells", "viscous traction", "rotations, reuse", "amplitude",
+            "error", "frequency", "error", "wall per simulated s",
+            "coupling iterations a step")  # fmt: skip
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for case in ("fsi3", "fsi2"):
         rec = _load(f"turek_hron_{case}.json")
@@ -106,14 +107,15 @@ def turek_hron() -> str:
             if not r.get("limit_cycle"):
                 continue
             lines.append(
-                f"| {case.upper()} | {r['mesh']} | {r['cells']} | {r.get('rotation', '')}, "
+                f"| {case.upper()} | {r['mesh']} | {r['cells']} | "
+                f"{'on' if r.get('viscous_traction') else 'off'} | {r.get('rotation', '')}, "
                 f"{r.get('reuse', '')} | {1000 * r['amplitude_m']:.1f} mm | "
                 f"{100 * r['amplitude_error']:+.1f} % | "
                 f"{r['frequency_hz']:.3f} Hz | {100 * r['frequency_error']:+.1f} % | "
                 f"{r['wall_per_simulated_s']:.0f} s | {r['iterations_mean']:.2f} |"
             )
         lines.append(
-            f"| {case.upper()} | published | | | {1000 * pub['amplitude_m']:.2f} mm | | "
+            f"| {case.upper()} | published | | | | {1000 * pub['amplitude_m']:.2f} mm | | "
             f"{pub['frequency_hz']:g} Hz | | | |"
         )
     return "\n".join(lines)

@@ -5,12 +5,17 @@
 # cpus_per_task: N under its set-resources. Set slurm_account / slurm_partition for your
 # site.
 executor: slurm
+# job states from squeue: sacct needs the site's accounting database (slurmdbd); squeue
+# needs MinJobAge (slurm.conf) above the status poll, which the default 300 s is
+slurm-status-command: squeue
 jobs: 100
 latency-wait: 60
 rerun-incomplete: true
 retries: 1
 default-resources:
-  slurm_partition: "compute"
+  # the site's partition: PEH_SLURM_PARTITION in the environment (the tests' one-node
+  # cluster sets it), or --default-resources slurm_partition=NAME on the command line
+  slurm_partition: "$PEH_SLURM_PARTITION"
   runtime: 30
   mem_mb: 1000
   cpus_per_task: 1

@@ -1,0 +1,119 @@
+"""The smoke study on a real SLURM: a one-node cluster started on this machine
+(``start_slurm.sh``), the study submitted through ``workflow/profiles/slurm``, every job
+an ``sbatch`` job that the scheduler's completion log shows, the results those of the
+local run."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+START = Path(__file__).with_name("start_slurm.sh")
+PARTITION = "pehtest"
+
+pytestmark = [
+    pytest.mark.cluster,
+    pytest.mark.skipif(
+        any(shutil.which(x) is None for x in ("slurmctld", "slurmd", "munged", "pimpleFoam")),
+        reason="SLURM (slurm-wlm, munge) or OpenFOAM not installed",
+    ),
+]
+
+
+@pytest.fixture(scope="module")
+def slurm(tmp_path_factory):
+    state = tmp_path_factory.mktemp("slurm")
+    up = subprocess.run([str(START), str(state), PARTITION], capture_output=True, text=True)
+    if up.returncode != 0:
+        subprocess.run([str(START), "--stop", str(state)], check=False)
+        pytest.fail(f"SLURM did not start:\n{up.stdout}\n{up.stderr}")
+    env = {**os.environ, "SLURM_CONF": str(state / "slurm.conf"),
+           "PEH_SLURM_PARTITION": PARTITION}  # fmt: skip
+    yield env, state
+    subprocess.run([str(START), "--stop", str(state)], check=False)
+    left = subprocess.run(["pgrep", "-f", str(state)], capture_output=True, text=True)
+    assert left.stdout.strip() == "", f"left running: {left.stdout}"
+
+
+def _completions(env) -> list[dict]:
+    """The scheduler's finished jobs (sacct --completion, one dict a job)."""
+    out = subprocess.run(
+        ["sacct", "--completion", "--parsable2",
+         "--format=JobID,JobName,State,Partition,AllocCPUS,ExitCode"],
+        capture_output=True, text=True, env=env, check=True,
+    ).stdout.splitlines()  # fmt: skip
+    head = out[0].split("|")
+    return [dict(zip(head, line.split("|"), strict=False)) for line in out[1:] if line]
+
+
+def test_the_smoke_study_runs_through_the_slurm_profile(slurm, tmp_path):
+    env, _ = slurm
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+         "--profile", str(ROOT / "workflow/profiles/slurm"),
+         "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"],
+        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=1800,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-4000:]
+    fsi = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
+    # the local smoke test's answer (tests/test_workflow.py)
+    assert fsi["stopped"] == "limit cycle"
+    assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
+    assert (tmp_path / "results/report.md").exists()
+    submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", proc.stderr + proc.stdout)
+    # every job but the target rule: check_scene, fsi, acc_rank, two warm_range, the
+    # two-way table, gather, figures and the report
+    assert len(submitted) >= 9, proc.stderr[-3000:]
+    jobs = {j["JobID"]: j for j in _completions(env)}
+    for jid in submitted:
+        assert jobs[jid]["State"] == "COMPLETED" and jobs[jid]["Partition"] == PARTITION
+        assert int(jobs[jid]["AllocCPUS"]) >= 1
+
+
+def _wait(predicate, timeout: float, what: str):
+    import time
+
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(1.0)
+    pytest.fail(f"timed out waiting for {what}")
+
+
+def test_a_cancelled_coupled_job_is_resubmitted_and_resumes_from_its_checkpoint(slurm, tmp_path):
+    """scancel the coupled run once it has written a checkpoint: the profile's retry
+    resubmits it, and the run resumes there instead of starting again."""
+    env, _ = slurm
+    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+           "--profile", str(ROOT / "workflow/profiles/slurm"),
+           "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"]  # fmt: skip
+    with open(tmp_path / "snakemake.log", "w") as log:
+        proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT, env=env)
+        try:
+            checkpoints = tmp_path / "results/smoke/slow/fsi/checkpoints"
+            _wait(lambda: checkpoints.is_dir() and any(checkpoints.glob("*.npz")), 900,
+                  "the coupled run's first checkpoint")  # fmt: skip
+            text = (tmp_path / "snakemake.log").read_text()
+            fsi_job = re.findall(r"rule fsi:.*?submitted with SLURM jobid (\d+)", text, re.S)[0]
+            subprocess.run(["scancel", fsi_job], env=env, check=True)
+            assert proc.wait(timeout=1800) == 0, (tmp_path / "snakemake.log").read_text()[-4000:]
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+    jobs = {j["JobID"]: j for j in _completions(env)}
+    assert jobs[fsi_job]["State"] == "CANCELLED"
+    log = (tmp_path / "logs/smoke/slow/fsi.log").read_text()
+    assert "resuming from t = " in log, log[:2000]
+    fsi = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
+    assert fsi["resumed_from"] is not None and fsi["resumed_from"] > 0
+    assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
