@@ -5,6 +5,7 @@ import shutil
 
 import numpy as np
 import pytest
+from small_flag import SCENE
 
 from beam_solver.coupling.driver import read_step_records
 from beam_solver.coupling.run_fsi import run_fsi
@@ -14,25 +15,6 @@ pytestmark = [
     pytest.mark.openfoam,
     pytest.mark.skipif(shutil.which("pimpleFoam") is None, reason="pimpleFoam not on PATH"),
 ]
-
-SCENE = {
-    "beam": {"elements": 20},
-    "circuit": {"resistance": 5.0e4},
-    "loads": {"pulse": {"force": 20.0, "start": 0.0, "duration": 0.01}},
-    "fluid": {
-        "density": 20.0,
-        "viscosity": 0.2,
-        "inlet_velocity": 15.0,
-        "cells_along_beam": 20,
-        "dt": 1.0e-3,
-        "write_interval": 5.0e-3,
-        "outer_correctors": 20,
-        "outer_tolerance": 1.0e-7,
-    },
-    "coupling": {"tolerance": 1.0e-5},
-    "time": {"end": 0.02, "rho_inf": 0.8},
-    "output": {"stations": 21},
-}
 
 
 def test_resumed_run_matches_the_uninterrupted_one(tmp_path):

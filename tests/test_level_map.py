@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 from scipy.interpolate import LinearNDInterpolator
+from small_flag import SCENE as BASE
 
 from beam_solver.coupling.run_fsi import run_fsi
 from peh_scene import parse_scene
@@ -18,20 +19,9 @@ pytestmark = [
 ]
 
 SCENE = {
-    "beam": {"elements": 20},
-    "circuit": {"resistance": 5.0e4},
+    **BASE,
     "loads": {"pulse": {"force": 40.0, "start": 0.0, "duration": 0.01}},
-    "fluid": {
-        "density": 20.0,
-        "viscosity": 0.2,
-        "inlet_velocity": 15.0,
-        "cells_along_beam": 16,
-        "dt": 1.0e-3,
-        "write_interval": 5.0e-3,
-        "outer_correctors": 20,
-        "outer_tolerance": 1.0e-6,
-    },
-    "coupling": {"tolerance": 1.0e-5},
+    "fluid": {**BASE["fluid"], "cells_along_beam": 16, "outer_tolerance": 1.0e-6},
     "time": {"end": 0.015, "rho_inf": 0.8},
     "output": {"stations": 201},  # the centre line finely enough to compare with
 }
