@@ -101,9 +101,12 @@ def turek_hron() -> str:
             "coupling iterations a step")  # fmt: skip
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for case in ("fsi3", "fsi2"):
-        rec = _load(f"turek_hron_{case}.json")
-        pub = rec["published"]
-        for r in rec["runs"]:
+        # the runs of the first records had no viscous traction; *_viscous ones have it
+        names = [n for n in (case, f"{case}_viscous")
+                 if (MEASURED / f"turek_hron_{n}.json").exists()]  # fmt: skip
+        recs = [_load(f"turek_hron_{n}.json") for n in names]
+        pub = recs[0]["published"]
+        for r in (r for rec in recs for r in rec["runs"]):
             if not r.get("limit_cycle"):
                 continue
             lines.append(

@@ -126,9 +126,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("benchmark", choices=sorted(PUBLISHED))
     ap.add_argument("runs", nargs="+", type=Path, help="fsi output directories, coarse first")
     ap.add_argument("--out", type=Path, required=True, help="output path without suffix")
-    ap.add_argument("--merge", action="store_true",
-                    help="keep the record's rows of other runs (the runs given replace "
-                    "theirs); the figure shows the runs given")  # fmt: skip
     args = ap.parse_args(argv)
     for run in args.runs:
         missing = [n for n in ("summary.json", "scene.json", "coupling.csv", "beam.npz")
@@ -137,12 +134,6 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{run}: no {', '.join(missing)}; is the run finished?", file=sys.stderr)
             return 2
     rows = [run_figures(run, args.benchmark) for run in args.runs]
-    record = args.out.with_suffix(".json")
-    if args.merge and record.exists():
-        given = {r["run"] for r in rows}
-        kept = [r for r in json.loads(record.read_text())["runs"] if r["run"] not in given]
-        # rows of runs before the field was recorded had no viscous traction
-        rows = [{"viscous_traction": False, **r} for r in kept] + rows
     result = {"benchmark": args.benchmark, "published": PUBLISHED[args.benchmark], "runs": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_json(args.out.with_suffix(".json"), result)
