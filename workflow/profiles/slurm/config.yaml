@@ -19,14 +19,25 @@ default-resources:
   runtime: 30
   mem_mb: 1000
   cpus_per_task: 1
+# Runtime (min) and memory (MB) from the default study's benchmark files
+# (benchmarks/measured/rule_resources.json, coarse level, d24c864, a 2-core machine):
+#   fsi        12 jobs, at most 314 s and 261 MB -> 60 min (about 11x: a slower node, a
+#              condition that needs its whole time.span) and 1000 MB (about 4x)
+#   warm_range  4 jobs, at most 165 s and 281 MB -> 30 min, 1000 MB
+#   acc_rank   24 jobs, at most 2.5 s and 164 MB -> 10 min, 500 MB
+XX
+# runtime for them (e.g. --set-resources fsi:runtime=720 for fine).
 set-resources:
   fsi:
-    runtime: 120
-    mem_mb: 2000
+    runtime: 60
+    mem_mb: 1000
     disk_mb: 2000
   warm_range:
-    runtime: 60
-    mem_mb: 2000
+    runtime: 30
+    mem_mb: 1000
     disk_mb: 1000
+  acc_rank:
+    runtime: 10
+    mem_mb: 500
   robust:
     mem_mb: 8000

@@ -1,0 +1,72 @@
+"""Runtime and memory of each rule of a study, from its jobs' ``benchmark:`` files.
+
+    python benchmarks/rule_resources.py results/flag --out benchmarks/measured/rule_resources
+
+Reads ``<study>/<condition>/benchmarks/*.tsv`` (Snakemake's benchmark files: wall seconds
+``s`` and ``max_rss`` in MB per job) and writes, per rule, the jobs counted and the
+largest and median runtime and resident memory: what a cluster profile's ``runtime`` and
+``mem_mb`` are set from (with a margin, ``workflow/profiles/slurm``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import platform
+import statistics
+import sys
+from pathlib import Path
+
+#: benchmark file stem -> rule (acc_tip.tsv is the acc_rank job of the tip study, ...)
+RULES = {"fsi": "fsi", "beam": "beam", "acc": "acc_rank", "range": "warm_range"}
+
+
+def rule_of(stem: str) -> str:
+    return RULES.get(stem.split("_")[0], stem)
+
+
+def collect(study: Path) -> dict[str, list[tuple[float, float]]]:
+    jobs: dict[str, list[tuple[float, float]]] = {}
+    for path in sorted(study.glob("*/benchmarks/*.tsv")):
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f, delimiter="\t"):
+                rss = float(row["max_rss"]) if row["max_rss"] not in ("", "NA") else math.nan
+                jobs.setdefault(rule_of(path.stem), []).append((float(row["s"]), rss))
+    return jobs
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study", type=Path, help="a study's results folder (results/<name>)")
+    ap.add_argument("--out", type=Path, required=True, help="record path without suffix")
+    args = ap.parse_args(argv)
+    jobs = collect(args.study)
+    if not jobs:
+        print(f"{args.study}: no */benchmarks/*.tsv (has the study run?)", file=sys.stderr)
+        return 2
+    rows = []
+    for rule, values in sorted(jobs.items()):
+        s = [v[0] for v in values]
+        m = [v[1] for v in values if not math.isnan(v[1])]
+        rows.append({
+            "rule": rule, "jobs": len(values),
+            "runtime_max_s": round(max(s), 1), "runtime_median_s": round(statistics.median(s), 1),
+            "max_rss_max_mb": round(max(m), 1) if m else None,
+            "max_rss_median_mb": round(statistics.median(m), 1) if m else None,
+        })  # fmt: skip
+    record = {"study": str(args.study), "machine": platform.node(), "rules": rows}
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
+    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    for r in rows:
+        print(r)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
