@@ -25,8 +25,9 @@ default-resources:
 #              condition that needs its whole time.span) and 1000 MB (about 4x)
 #   warm_range  4 jobs, at most 165 s and 281 MB -> 30 min, 1000 MB
 #   acc_rank   24 jobs, at most 2.5 s and 164 MB -> 10 min, 500 MB
-XX
-# runtime for them (e.g. --set-resources fsi:runtime=720 for fine).
+# A finer accuracy level costs more a period (medium about 6x coarse,
+# benchmarks/measured/accuracy_runs.json): raise fsi's runtime for it
+# (--set-resources fsi:runtime=MINUTES).
 set-resources:
   fsi:
     runtime: 60
