@@ -117,3 +117,23 @@ def test_a_cancelled_coupled_job_is_resubmitted_and_resumes_from_its_checkpoint(
     fsi = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
     assert fsi["resumed_from"] is not None and fsi["resumed_from"] > 0
     assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
+
+
+def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
+    """The coupled job given 50 MB (it needs about 250): SLURM kills it, and the workflow
+    stops naming the failed job and SLURM's state, with SLURM's own reason in the job's
+    log."""
+    env, _ = slurm
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+         "--profile", str(ROOT / "workflow/profiles/slurm"),
+         "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2", "--retries", "0",
+         "--set-resources", "fsi:mem_mb=50", "--until", "fsi"],
+        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=900,
+    )  # fmt: skip
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert re.search(r"Error in rule fsi", out), out[-3000:]
+    assert re.search(r"SLURM status is: '(FAILED|OUT_OF_MEMORY)'", out), out[-3000:]
+    logs = list((tmp_path / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
+    assert any("exceeded memory limit" in p.read_text() for p in logs), logs
