@@ -78,6 +78,12 @@ def test_the_smoke_study_runs_through_the_slurm_profile(slurm, tmp_path):
         assert int(jobs[jid]["AllocCPUS"]) >= 1
 
 
+#: the smoke study through the profile
+_STUDY = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+          "--profile", str(ROOT / "workflow/profiles/slurm"),
+          "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"]  # fmt: skip
+
+
 def _wait(predicate, timeout: float, what: str):
     import time
 
@@ -94,9 +100,7 @@ def test_a_cancelled_coupled_job_is_resubmitted_and_resumes_from_its_checkpoint(
     """scancel the coupled run once it has written a checkpoint: the profile's retry
     resubmits it, and the run resumes there instead of starting again."""
     env, _ = slurm
-    cmd = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-           "--profile", str(ROOT / "workflow/profiles/slurm"),
-           "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"]  # fmt: skip
+    cmd = [*_STUDY, "--until", "fsi"]
     with open(tmp_path / "snakemake.log", "w") as log:
         proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT, env=env)
         try:
@@ -137,3 +141,40 @@ def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
     assert re.search(r"SLURM status is: '(FAILED|OUT_OF_MEMORY)'", out), out[-3000:]
     logs = list((tmp_path / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
     assert any("exceeded memory limit" in p.read_text() for p in logs), logs
+
+
+def test_after_the_workflow_is_killed_the_same_command_resumes_the_coupled_run(slurm, tmp_path):
+    """SIGKILL snakemake while its coupled job runs (a checkpoint written), cancel what it
+    left queued, unlock: the same command runs the job again (with rerun-incomplete in the
+    profile also when its outputs were half written), and it resumes from its checkpoint."""
+    import signal
+
+    env, _ = slurm
+    cmd = [*_STUDY, "--until", "fsi"]
+    checkpoints = tmp_path / "results/smoke/slow/fsi/checkpoints"
+    with open(tmp_path / "first.log", "w") as log:
+        first = subprocess.Popen(cmd, cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT, env=env)
+        try:
+            _wait(lambda: checkpoints.is_dir() and any(checkpoints.glob("*.npz")), 900,
+                  "the coupled run's first checkpoint")  # fmt: skip
+            first.send_signal(signal.SIGKILL)
+            first.wait(timeout=60)
+        finally:
+            if first.poll() is None:
+                first.kill()
+    left = subprocess.run(["squeue", "-h", "-o", "%i"], capture_output=True, text=True,
+                          env=env, check=True).stdout.split()  # fmt: skip
+    if left:
+        subprocess.run(["scancel", *left], env=env, check=True)
+    _wait(lambda: not subprocess.run(["squeue", "-h", "-t", "R,PD", "-o", "%i"],
+                                     capture_output=True, text=True, env=env).stdout.strip(),
+          120, "the left jobs to end")  # fmt: skip
+    subprocess.run([*cmd, "--unlock"], cwd=tmp_path, env=env, check=True, capture_output=True)
+    again = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, env=env,
+                           timeout=1800)  # fmt: skip
+    assert again.returncode == 0, again.stderr[-4000:]
+    # the killed job's outputs were never written: the same command runs the job again
+    assert "rule fsi:" in again.stdout + again.stderr
+    assert "resuming from t = " in (tmp_path / "logs/smoke/slow/fsi.log").read_text()
+    fsi = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
+    assert fsi["resumed_from"] is not None and fsi["stopped"] == "limit cycle"
