@@ -7,6 +7,8 @@
 #include "boundBox.H"
 #include "HashSet.H"
 
+#include <algorithm>
+
 namespace Foam
 {
     defineTypeNameAndDebug(rbfBeamDisplacementMotionSolver, 0);
@@ -89,11 +91,11 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
     (
         patchPoints(mesh(), coeffs.get<wordList>("fixedPatches"), "fixedPatches")
     );
-    const label stride = coeffs.lookupOrDefault<label>("fixedStride", 2);
-    if (stride < 1)
+    stride_ = coeffs.lookupOrDefault<label>("fixedStride", 2);
+    if (stride_ < 1)
     {
         FatalErrorInFunction
-            << "fixedStride: " << stride << ": at least 1" << exit(FatalError);
+            << "fixedStride: " << stride_ << ": at least 1" << exit(FatalError);
     }
 
     // one plane of the 2-D mesh; moving points first (a point on both moves)
@@ -103,14 +105,12 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
     {
         if (points0()[p][iz] < zMid && seen.insert(p)) { controls.append(p); }
     }
-    label k = 0;
+    nMoving_ = controls.size();
+    // every fixed point here; which of them count is decided over all ranks (factorise),
+    // so that the interpolation does not depend on the decomposition
     for (const label p : fixed)
     {
-        if (points0()[p][iz] < zMid && !seen.found(p))
-        {
-            seen.insert(p);
-            if (k++ % stride == 0) { controls.append(p); }
-        }
+        if (points0()[p][iz] < zMid && seen.insert(p)) { controls.append(p); }
     }
     controlPoints_.transfer(controls);
     valuedPoints_ = moving;
@@ -125,12 +125,21 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     all[Pstream::myProcNo()] = pointField(points0(), controlPoints_);
     Pstream::gatherList(all);
     Pstream::scatterList(all);
+    labelList movingOf(Pstream::nProcs(), 0);
+    movingOf[Pstream::myProcNo()] = nMoving_;
+    Pstream::gatherList(movingOf);
+    Pstream::scatterList(movingOf);
     rankSizes_.setSize(all.size());
     DynamicList<point> unique;
+    DynamicList<bool> moves;
     forAll(all, proci)
     {
         rankSizes_[proci] = all[proci].size();
-        for (const point& p : all[proci]) { unique.append(p); }
+        forAll(all[proci], i)
+        {
+            unique.append(all[proci][i]);
+            moves.append(i < movingOf[proci]);
+        }
     }
 
     const boundBox bb(unique, false);
@@ -152,30 +161,49 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
         );
     };
 
-    // Duplicates (a point on two ranks' processor patches) would make the
-    // matrix singular: a duplicate gets the identity row (its weight zero)
+    // An unused control point gets the identity row and a zero basis column (its weight
+    // does nothing): a repeat would make the matrix singular
     lu_.setSize(n + 3);
     lu_ = Zero;
     List<Vector2D<scalar>> c(n);
     forAll(c, i) { c[i] = ab(unique[i]); }
-    duplicate_.setSize(n, false);
+    // Unused control points: a repeat of an earlier one (a point on two ranks), and the
+    // fixed points between every fixedStride-th in the order of their coordinates
+    unused_.setSize(n, false);
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < i && !duplicate_[i]; ++j)
+        for (label j = 0; j < i && !unused_[i]; ++j)
         {
-            duplicate_[i] = !duplicate_[j] && mag(c[i] - c[j]) < 1e-9;
+            unused_[i] = !unused_[j] && mag(c[i] - c[j]) < 1e-9;
         }
+    }
+    DynamicList<label> fixedOnes;
+    for (label i = 0; i < n; ++i)
+    {
+        if (!moves[i] && !unused_[i]) { fixedOnes.append(i); }
+    }
+    std::sort
+    (
+        fixedOnes.begin(), fixedOnes.end(),
+        [&c](label i, label j)
+        {
+            return c[i].x() < c[j].x() || (c[i].x() == c[j].x() && c[i].y() < c[j].y());
+        }
+    );
+    forAll(fixedOnes, k)
+    {
+        if (k % stride_ != 0) { unused_[fixedOnes[k]] = true; }
     }
     for (label i = 0; i < n; ++i)
     {
-        if (duplicate_[i])
+        if (unused_[i])
         {
             lu_(i, i) = 1;
             continue;
         }
         for (label j = 0; j < n; ++j)
         {
-            if (!duplicate_[j]) { lu_(i, j) = phi(mag(c[i] - c[j])); }
+            if (!unused_[j]) { lu_(i, j) = phi(mag(c[i] - c[j])); }
         }
         lu_(i, n) = lu_(n, i) = 1;
         lu_(i, n + 1) = lu_(n + 1, i) = c[i].x();
@@ -191,13 +219,15 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
         const Vector2D<scalar> x(ab(p0[pi]));
         for (label j = 0; j < n; ++j)
         {
-            basis_(pi, j) = duplicate_[j] ? 0 : phi(mag(x - c[j]));
+            basis_(pi, j) = unused_[j] ? 0 : phi(mag(x - c[j]));
         }
         basis_(pi, n) = 1;
         basis_(pi, n + 1) = x.x();
         basis_(pi, n + 2) = x.y();
     }
-    Info<< "rbfBeamDisplacement: " << n << " control points, basis of "
+    label used = 0;
+    for (const bool u : unused_) { if (!u) { ++used; } }
+    Info<< "rbfBeamDisplacement: " << used << " control points, basis of "
         << p0.size() << " points" << endl;
 }
 

@@ -49,8 +49,15 @@ class rbfBeamDisplacementMotionSolver
     //- Sizes of every rank's control lists (the gathered order)
     labelList rankSizes_;
 
-    //- Control points that repeat an earlier one (a point on two ranks)
-    boolList duplicate_;
+    //- Control points left out: repeats of an earlier one (a point on two ranks) and
+    //  the fixed points between every fixedStride-th (their rows are the identity)
+    boolList unused_;
+
+    //- Moving control points of this rank (they come first in controlPoints_)
+    label nMoving_ = 0;
+
+    //- Every how many fixed points one is a control point
+    label stride_ = 2;
 
     //- In-plane directions (the 2-D case's two solved directions)
     label ia_, ib_;
