@@ -175,6 +175,21 @@ def accuracy_summary() -> str:
             f"{coarse['core_s_per_period']:.0f} against {ref['core_s_per_period']:.0f} "
             "core-seconds per simulated period."
         )
+    for r in (r for r in rows.values() if r["kind"] == "warm"):
+        src = r.get("warm_start_from") or "a coarser level"
+        rest = rows[r["compared_with"]]
+        shift = max(abs(r[f"{s}_acc_{e}_m"] - rest[f"{s}_acc_{e}_m"])
+                    for s in ("tip", "length") for e in ("x1", "x2"))  # fmt: skip
+        lines.append(
+            f"- the warm start's bias: {r['condition']} ({r['level']}, warm-started from the "
+            f"limit cycle of {src}) against {r['compared_with']} from rest: frequency "
+            f"{r['frequency_hz_change_percent']:+.2f} %, tip amplitude "
+            f"{r['tip_amplitude_m_change_percent']:+.2f} %, full-coverage voltage "
+            f"{r['voltage_peak_V_change_percent']:+.2f} %, tip-study ACC voltage "
+            f"{r['tip_acc_V_change_percent']:+.2f} %, both studies' ACC ranges within "
+            f"{1000 * shift:.0f} mm of the run from rest's; {r['periods_simulated']:.0f} "
+            "periods from the warm start to the end of its limit-cycle test."
+        )
     meshed = [r for r in rows.values() if r.get("checked_times")]
     if meshed:
         bad = [r for r in meshed if int(r["wrongly_oriented_faces"])]
