@@ -184,6 +184,10 @@ def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
                 r[f"{q}_change_percent"] = 100.0 * (r[q] / base[q] - 1.0)
         finest = [x for x in rows if x["branch"] == r["branch"] and x["kind"] == "level"]
         finest = max(finest, key=lambda x: LEVELS.index(x["level"])) if finest else None
+        if finest is not None and finest is not r:  # beside the reference: the finest run
+            for q in QUANTITIES:
+                if r.get(q) is not None and finest.get(q):
+                    r[f"{q}_vs_finest_percent"] = 100.0 * (r[q] / finest[q] - 1.0)
         for study in ("tip", "length"):
             if finest is not None and f"{study}_acc_x1_m" in r and f"{study}_acc_x1_m" in finest:
                 shift = max(abs(r[f"{study}_acc_x1_m"] - finest[f"{study}_acc_x1_m"]),

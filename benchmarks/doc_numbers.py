@@ -160,21 +160,43 @@ def accuracy_table() -> str:
 
 def accuracy_summary() -> str:
     rows = {r["condition"]: r for r in _load("accuracy_runs.json")}
+    refs = _load("accuracy_references.json")
+    names = {
+        "frequency_hz": "frequency",
+        "tip_amplitude_m": "tip amplitude",
+        "voltage_peak_V": "full-coverage voltage",
+        "tip_acc_V": "tip-study ACC voltage",
+    }
     lines = []
     for branch, name in (("f", "fast branch (15 m/s)"), ("s", "slow branch (12.1 m/s)")):
-        coarse = rows.get(f"{branch}_coarse")
-        if coarse is None or coarse.get("voltage_peak_V_error_percent") is None:
+        levels = sorted((r for r in rows.values() if r["branch"] == branch
+                         and r["kind"] == "level"), key=lambda r: r["cells"])  # fmt: skip
+        if len(levels) < 2:
             continue
-        ref = max((r for r in rows.values() if r["branch"] == branch and r["kind"] == "level"),
-                  key=lambda r: r["cells"])  # fmt: skip
-        lines.append(
-            f"- {name}: the coarse level against {ref['condition']} ({ref['cells']} cells): "
-            f"frequency {coarse['frequency_hz_error_percent']:+.1f} %, tip amplitude "
-            f"{coarse['tip_amplitude_m_error_percent']:+.1f} %, full-coverage voltage "
-            f"{coarse['voltage_peak_V_error_percent']:+.1f} %, at "
-            f"{coarse['core_s_per_period']:.0f} against {ref['core_s_per_period']:.0f} "
-            "core-seconds per simulated period."
-        )
+        finest = levels[-1]
+        for r in levels[:-1]:
+            lines.append(
+                f"- {name}: {r['condition']} ({r['cells']} cells) against {finest['condition']} "
+                f"({finest['cells']} cells): "
+                + ", ".join(f"{label} {r[f'{q}_vs_finest_percent']:+.1f} %"
+                            for q, label in names.items() if f"{q}_vs_finest_percent" in r)
+                + f", at {r['core_s_per_period']:.0f} against "
+                f"{finest['core_s_per_period']:.0f} core-seconds per simulated period; both "
+                "studies' ACC ranges "
+                + ("the same" if max(r.get("tip_acc_shift_mm", 0), r.get("length_acc_shift_mm", 0))
+                   == 0 else "shifted") + "."
+            )  # fmt: skip
+        extrapolated = [(q, refs[f"{branch}:{q}"]) for q in names
+                        if "order" in refs.get(f"{branch}:{q}", {})]  # fmt: skip
+        if extrapolated:
+            lines.append(
+                f"- {name}, Richardson from coarse, medium and fine: "
+                + ", ".join(f"{names[q]} {ref['value']:.4g} (observed order {ref['order']:.2f}; "
+                            f"{finest['condition']} {100 * (finest[q] / ref['value'] - 1):+.1f} %)"
+                            for q, ref in extrapolated)
+                + ". The orders differ between quantities, so these values indicate, they do "
+                "not bound."
+            )  # fmt: skip
     for r in (r for r in rows.values() if r["kind"] == "warm"):
         src = r.get("warm_start_from") or "a coarser level"
         rest = rows[r["compared_with"]]
