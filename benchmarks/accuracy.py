@@ -123,7 +123,10 @@ def two_way_rows(study_dir: Path) -> list[dict]:
 
 def richardson(values: list[float]) -> tuple[float, float] | None:
     """(extrapolated value, observed order) of three levels refined by RATIO, when they
-    converge monotonically with an order in [0.5, 4]; else None."""
+    converge monotonically with an order in [1, 4]; else None. Below first order the
+    levels are not in the asymptotic range of a second-order discretisation, and the
+    extrapolation (a correction of 1 / (RATIO**p - 1), 4.4 times the last difference at
+    p = 0.5) says more about the order than about the limit."""
     q1, q2, q3 = values
     if q2 == q3 or q1 == q2:
         return None
@@ -131,7 +134,7 @@ def richardson(values: list[float]) -> tuple[float, float] | None:
     if ratio <= 1.0:
         return None
     order = math.log(ratio) / math.log(RATIO)
-    if not 0.5 <= order <= 4.0:
+    if not 1.0 <= order <= 4.0:
         return None
     return q3 + (q3 - q2) / (RATIO**order - 1.0), order
 

@@ -194,8 +194,9 @@ def accuracy_summary() -> str:
                 + ", ".join(f"{names[q]} {ref['value']:.4g} (observed order {ref['order']:.2f}; "
                             f"{finest['condition']} {100 * (finest[q] / ref['value'] - 1):+.1f} %)"
                             for q, ref in extrapolated)
-                + ". The orders differ between quantities, so these values indicate, they do "
-                "not bound."
+                + ". A quantity not listed has no clean order (below first order, or not "
+                "monotone); the orders differ between quantities, so these values "
+                "indicate, they do not bound."
             )  # fmt: skip
     for r in (r for r in rows.values() if r["kind"] == "warm"):
         src = r.get("warm_start_from") or "a coarser level"

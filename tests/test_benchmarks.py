@@ -33,3 +33,5 @@ def test_richardson_recovers_a_known_order_and_limit():
     assert richardson([10.0, 11.0, 10.5]) is None  # oscillating: no clean order
     assert richardson([10.0, 10.5, 11.2]) is None  # the differences grow: diverging
     assert math.isclose(richardson([12.0, 11.0, 10.5])[1], 2.0)
+    # below first order: not taken as a clean order
+    assert richardson([10.0 + 3.0 * x**0.6 for x in h]) is None
