@@ -28,10 +28,9 @@ from peh_scene.fluid import Fluid
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
 from .case_setup import (
-    HELD_STILL,
-    MOTION_RESIDUAL,
     BuildError,
     forces_function,
+    hold_while_interface_moves,
     opened_case,
     write_coupling,
     write_dict,
@@ -223,8 +222,7 @@ def write_solver_controls(case: Path, fluid: Fluid) -> None:
         for field in ("p", "U"):
             pimple["residualControl"][field]["tolerance"] = float(fluid.outer_tolerance)
             pimple["residualControl"][field]["relTol"] = float(fluid.outer_relative_tolerance)
-        for name in MOTION_RESIDUAL.values():  # only the motion's own is ever solved
-            pimple["residualControl"][name] = dict(HELD_STILL)
+        hold_while_interface_moves(pimple["residualControl"])
         solvers = f["solvers"]
         solvers['"pcorr.*"']["tolerance"] = float(fluid.mesh_flux_tolerance)
         for name in ("p", "pFinal"):

@@ -27,6 +27,7 @@ __all__ = [
     "BuildError",
     "CONSTRAINT_TYPES",
     "MOTION_SOLVERS",
+    "hold_while_interface_moves",
     "forces_function",
     "opened_case",
     "patch_types",
@@ -105,6 +106,14 @@ MOTION_SOLVERS = {
 #: the residualControl entry that holds a step open while the interface moves
 MOTION_RESIDUAL = {"laplacian": "cellDisplacement", "sbr_stress": "cellDisplacement",
                    "rbf": "rbfMotion"}  # fmt: skip
+
+
+def hold_while_interface_moves(residual_control) -> None:
+    """PIMPLE's ``residualControl`` (a dictionary of fvSolution) with every motion's
+    residual at HELD_STILL: only the motion a case uses is ever solved, so the others
+    do nothing, and a case may change its motion without its controls."""
+    for name in sorted(set(MOTION_RESIDUAL.values())):
+        residual_control[name] = dict(HELD_STILL)
 
 
 def write_coupling(

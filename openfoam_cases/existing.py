@@ -23,10 +23,9 @@ from peh_scene import Scene
 
 from .case import MANIFEST_NAME, FluidCase, Manifest
 from .case_setup import (
-    HELD_STILL,
-    MOTION_RESIDUAL,
     BuildError,
     forces_function,
+    hold_while_interface_moves,
     opened_case,
     write_coupling,
 )
@@ -135,8 +134,7 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
                 "relTol": float(fluid.outer_relative_tolerance),
             }
             pimple["residualControl"] = {"p": dict(tol), "U": dict(tol)}
-        for name in MOTION_RESIDUAL.values():  # only the motion's own is ever solved
-            pimple["residualControl"][name] = dict(HELD_STILL)
+        hold_while_interface_moves(pimple["residualControl"])
     with FoamFieldFile(case / "0/U") as f:
         for name in beams:
             f["boundaryField"][name] = {"type": "movingWallVelocity", "value": [0.0, 0.0, 0.0]}
