@@ -158,7 +158,7 @@ class FluidOptions:
         comms_mode(self.comms)  # a wrong name fails here, not at the start
 
 
-def prepare_case(path: Path, options: FluidOptions, timeout: float, shim: bool) -> Path:
+def prepare_case(path: Path, options: FluidOptions, shim: bool) -> Path:
     """The case made ready for a run: earlier output removed (``clean``), decomposed for
     the ranks (or brought back for a serial run), end time and outer correctors set, the
     exchange folder placed. Returns the exchange folder."""
@@ -179,7 +179,7 @@ def prepare_case(path: Path, options: FluidOptions, timeout: float, shim: bool) 
     if options.n_outer is not None:
         with FoamFile(path / "system/fvSolution") as f:
             f["PIMPLE"]["nOuterCorrectors"] = int(options.n_outer)
-    return place_comms(path, comms_mode(options.comms), timeout, shim)
+    return place_comms(path, comms_mode(options.comms), options.timeout, shim)
 
 
 class FluidRun:
@@ -265,9 +265,7 @@ class FluidRun:
             self.process.executable()
         except FoamError as exc:
             raise FluidFailed(str(exc)) from None
-        comms = prepare_case(
-            self.case.path, self.options, self.options.timeout, self.shim is not None
-        )
+        comms = prepare_case(self.case.path, self.options, self.shim is not None)
         self.exchange = FileExchange(comms)
         self.exchange.reset()
         self._t_start = time.perf_counter()
