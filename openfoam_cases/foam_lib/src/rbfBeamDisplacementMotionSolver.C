@@ -238,15 +238,9 @@ Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
     const IOdictionary& dict
 )
 :
-    displacementMotionSolver(mesh, dict, typeName),
-    ia_(0),
-    ib_(1),
-    centre_(Zero),
-    scale_(1)
+    displacementMotionSolver(mesh, dict, typeName)
 {
-    selectControls(coeffDict());
-    factorise();
-    makeResidualField();
+    initialise();
 }
 
 
@@ -258,11 +252,13 @@ Foam::rbfBeamDisplacementMotionSolver::rbfBeamDisplacementMotionSolver
     const pointIOField& points0
 )
 :
-    displacementMotionSolver(mesh, dict, pointDisplacement, points0, typeName),
-    ia_(0),
-    ib_(1),
-    centre_(Zero),
-    scale_(1)
+    displacementMotionSolver(mesh, dict, pointDisplacement, points0, typeName)
+{
+    initialise();
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::initialise()
 {
     selectControls(coeffDict());
     factorise();
@@ -343,7 +339,7 @@ void Foam::rbfBeamDisplacementMotionSolver::solve()
     LUBacksubstitute(lu_, pivots_, w);
 
     // every point but those of the patches with their own values
-    const vectorField kept(disp);
+    const vectorField kept(disp, valuedPoints_);
     forAll(disp, pi)
     {
         vector d(Zero);
@@ -353,9 +349,9 @@ void Foam::rbfBeamDisplacementMotionSolver::solve()
         }
         disp[pi] = d;
     }
-    for (const label p : valuedPoints_)
+    forAll(valuedPoints_, i)
     {
-        disp[p] = kept[p];
+        disp[valuedPoints_[i]] = kept[i];
     }
 }
 

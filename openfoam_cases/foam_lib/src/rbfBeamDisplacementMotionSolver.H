@@ -60,11 +60,11 @@ class rbfBeamDisplacementMotionSolver
     label stride_ = 2;
 
     //- In-plane directions (the 2-D case's two solved directions)
-    label ia_, ib_;
+    label ia_ = 0, ib_ = 1;
 
     //- Centre and length scale of the control points (conditioning)
-    vector centre_;
-    scalar scale_;
+    vector centre_ = Zero;
+    scalar scale_ = 1;
 
     //- LU-factorised interpolation matrix (n + 3) and its pivots
     scalarSquareMatrix lu_;
@@ -88,6 +88,9 @@ class rbfBeamDisplacementMotionSolver
     void factorise();
     void recordChange(const List<vector>& controls);
     void makeResidualField();
+
+    //- What both constructors do: controls, factorisation, residual field
+    void initialise();
 
 public:
 
