@@ -91,10 +91,11 @@ def map_flow_onto(
     return target
 
 
-def move_mesh_to(case: FluidCase, points, angles, say=None) -> Path:
+def move_mesh_to(case: FluidCase, points, angles, say=None, processes: int = 1) -> Path:
     """Move the mesh of ``case`` (a fresh case) to the lumped points ``points`` (n, 2) and
-    ``angles`` (n,), with no flow: ramped from rest, then held. Returns the written time
-    (its mesh the moved one). Also the test bed of a mesh motion at a given shape."""
+    ``angles`` (n,), with no flow: ramped from rest, then held, on ``processes`` ranks.
+    Returns the written time (its mesh the moved one). Also the test bed of a mesh motion
+    at a given shape."""
     path = case.path
     control = path / "system/controlDict"
     kept = control.read_bytes()
@@ -116,6 +117,7 @@ def move_mesh_to(case: FluidCase, points, angles, say=None) -> Path:
             max_courant=math.inf,
             max_continuity=math.inf,
             log=path / "log.moveDynamicMesh",
+            processes=processes,
         )
         with run:
             while (ex := run.wait_forces()) is not None:

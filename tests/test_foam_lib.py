@@ -32,17 +32,28 @@ def test_the_library_links_and_defines_its_types(library):
     assert all(t.encode() in library.read_bytes() for t in TYPES)
 
 
-def _moved(tmp_path, motion, rotation, deflection):
-    """A coarse-ish channel case moved to a standing wave's peak shape; checkMesh of it."""
+def _case(path, motion):
+    """A channel case of 24 cells along a 20-element beam with the given mesh motion."""
     scene = parse_scene({
         "beam": {"elements": 20},
         "time": {"end": 0.01},
         "fluid": {"cells_along_beam": 24, "dt": 1.0e-3, "mesh_motion": motion},
     })  # fmt: skip
-    case = build_case(scene, tmp_path / motion)
+    return build_case(scene, path)
+
+
+def _peak_shape(case, rotation, deflection):
+    """Lumped points and angles of a standing wave's peak with that tip rotation (rad)
+    and deflection (m)."""
     s = np.asarray(case.s)
     wave = TravellingWave.with_tip(s[-1], deflection, rotation, frequency=10.0)
-    points, angles = centre_line(lambda q: wave.psi(q, 0.025), s, tuple(case.manifest.origin), 0.0)
+    return centre_line(lambda q: wave.psi(q, 0.025), s, tuple(case.manifest.origin), 0.0)
+
+
+def _moved(tmp_path, motion, rotation, deflection):
+    """A coarse-ish channel case moved to a standing wave's peak shape; checkMesh of it."""
+    case = _case(tmp_path / motion, motion)
+    points, angles = _peak_shape(case, rotation, deflection)
     moved = move_mesh_to(case, points, angles)
     return case, moved, points, mesh_at(case.path, moved.name)
 
@@ -68,34 +79,14 @@ def test_rbf_motion_holds_a_tip_rotation_of_1p5_rad_where_the_laplacian_folds(tm
 
 def test_rbf_motion_on_two_ranks_moves_the_mesh_as_in_serial(tmp_path, library):
     """The control points are chosen over all ranks, so a decomposed case moves the same."""
-    import math
-
     from foamlib import FoamFile
-
-    from openfoam_cases import FluidRun
 
     moved = {}
     for ranks in (1, 2):
-        scene = parse_scene({
-            "beam": {"elements": 20}, "time": {"end": 0.01},
-            "fluid": {"cells_along_beam": 24, "dt": 1.0e-3, "mesh_motion": "rbf"},
-        })  # fmt: skip
-        case = build_case(scene, tmp_path / f"ranks{ranks}")
-        s = np.asarray(case.s)
-        wave = TravellingWave.with_tip(s[-1], 0.2, 1.5, frequency=10.0)
-        points, angles = centre_line(lambda q, w=wave: w.psi(q, 0.025), s,
-                                     tuple(case.manifest.origin), 0.0)  # fmt: skip
-        rest = case.rest_points()
-        with FoamFile(case.path / "system/controlDict") as f:
-            f["functions"] = {}
-            f["writeControl"], f["writeInterval"] = "timeStep", 3
-        run = FluidRun(case, end_time=3e-3, application="moveDynamicMesh", processes=ranks,
-                       max_courant=math.inf, max_continuity=math.inf)  # fmt: skip
-        with run:
-            while (ex := run.wait_forces()) is not None:
-                r = min(1.0, ex.time_index / 3)
-                run.send_motion(rest + r * (points - rest), r * angles)
-        moved[ranks] = np.asarray(FoamFile(case.path / "0.003/polyMesh/points")[None])
+        case = _case(tmp_path / f"ranks{ranks}", "rbf")
+        points, angles = _peak_shape(case, 1.5, 0.2)
+        written = move_mesh_to(case, points, angles, processes=ranks)
+        moved[ranks] = np.asarray(FoamFile(written / "polyMesh/points")[None])
     rest_points = np.asarray(FoamFile(tmp_path / "ranks1/constant/polyMesh/points")[None])
     assert np.abs(moved[1] - rest_points).max() > 0.1
     assert np.abs(moved[2] - moved[1]).max() < 1e-9
