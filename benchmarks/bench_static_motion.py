@@ -15,7 +15,6 @@ separates what a motion can hold from what the flow does on it (the prescribed b
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import platform
 import sys
@@ -24,6 +23,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from rows import write_rows
 
 from openfoam_cases import build_case
 from openfoam_cases.level_map import move_mesh_to
@@ -72,17 +72,12 @@ def main(argv: list[str] | None = None) -> int:
                     row = one(motion, mesh, rotation, deflection, Path(tmp))
                     print(json.dumps(row), flush=True)
                     rows.append(row)
-    record = {
-        "machine": platform.node(),
-        "bed": "channel, beam at a standing wave's peak shape, moveDynamicMesh (no flow)",
-        "rows": rows,
-    }
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(
+        args.out,
+        rows,
+        machine=platform.node(),
+        bed="channel, beam at a standing wave's peak shape, moveDynamicMesh (no flow)",
+    )
     return 0
 
 

@@ -1,5 +1,6 @@
 """A benchmark's table as <out>.csv and <out>.json: one row a case, columns the union of
-the rows' keys in first-seen order."""
+the rows' keys in first-seen order. With ``about`` (machine, test bed, ...) the JSON is
+those entries and the rows under ``rows``; without it, the list of rows."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import json
 from pathlib import Path
 
 
-def write_rows(out: str | Path, rows: list[dict]) -> None:
+def write_rows(out: str | Path, rows: list[dict], **about) -> None:
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     keys: list[str] = []
@@ -18,4 +19,5 @@ def write_rows(out: str | Path, rows: list[dict]) -> None:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         w.writerows(rows)
-    out.with_suffix(".json").write_text(json.dumps(rows, indent=2) + "\n")
+    record = {**about, "rows": rows} if about else rows
+    out.with_suffix(".json").write_text(json.dumps(record, indent=2) + "\n")

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import math
 import platform
 import statistics
 import sys
 from pathlib import Path
+
+from rows import write_rows
 
 #: benchmark file stem -> rule (acc_tip.tsv is the acc_rank job of the tip study, ...)
 RULES = {"fsi": "fsi", "beam": "beam", "acc": "acc_rank", "range": "warm_range"}
@@ -56,13 +57,7 @@ def main(argv: list[str] | None = None) -> int:
             "max_rss_max_mb": round(max(m), 1) if m else None,
             "max_rss_median_mb": round(statistics.median(m), 1) if m else None,
         })  # fmt: skip
-    record = {"study": str(args.study), "machine": platform.node(), "rules": rows}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    args.out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows(args.out, rows, study=str(args.study), machine=platform.node())
     for r in rows:
         print(r)
     return 0
