@@ -54,14 +54,16 @@ def _completions(env) -> list[dict]:
     return [dict(zip(head, line.split("|"), strict=False)) for line in out[1:] if line]
 
 
+#: the smoke study through the profile
+_STUDY = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
+          "--profile", str(ROOT / "workflow/profiles/slurm"),
+          "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"]  # fmt: skip
+
+
 def test_the_smoke_study_runs_through_the_slurm_profile(slurm, tmp_path):
     env, _ = slurm
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-         "--profile", str(ROOT / "workflow/profiles/slurm"),
-         "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"],
-        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=1800,
-    )  # fmt: skip
+    proc = subprocess.run(_STUDY, cwd=tmp_path, capture_output=True, text=True, env=env,
+                          timeout=1800)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-4000:]
     fsi = json.loads((tmp_path / "results/smoke/slow/fsi/summary.json").read_text())
     # the local smoke test's answer (tests/test_workflow.py)
@@ -76,12 +78,6 @@ def test_the_smoke_study_runs_through_the_slurm_profile(slurm, tmp_path):
     for jid in submitted:
         assert jobs[jid]["State"] == "COMPLETED" and jobs[jid]["Partition"] == PARTITION
         assert int(jobs[jid]["AllocCPUS"]) >= 1
-
-
-#: the smoke study through the profile
-_STUDY = [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-          "--profile", str(ROOT / "workflow/profiles/slurm"),
-          "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2"]  # fmt: skip
 
 
 def _wait(predicate, timeout: float, what: str):
@@ -129,12 +125,13 @@ def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
     log."""
     env, _ = slurm
     proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
-         "--profile", str(ROOT / "workflow/profiles/slurm"),
-         "--configfile", str(ROOT / "config/smoke.yaml"), "--jobs", "2", "--retries", "0",
-         "--set-resources", "fsi:mem_mb=50", "--until", "fsi"],
-        cwd=tmp_path, capture_output=True, text=True, env=env, timeout=900,
-    )  # fmt: skip
+        [*_STUDY, "--retries", "0", "--set-resources", "fsi:mem_mb=50", "--until", "fsi"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert re.search(r"Error in rule fsi", out), out[-3000:]
