@@ -42,6 +42,12 @@ def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
         with open(bench, newline="") as f:
             b = next(csv.DictReader(f, delimiter="\t"))
         row.update(job_wall_s=float(b["s"]), job_cpu_s=float(b["cpu_time"]))
+        summary = cond_dir / "fsi/summary.json"
+        if summary.exists() and "resumed_from" in json.loads(summary.read_text()):
+            # the benchmark file holds the last job only; the steps' wall time covers
+            # every job since the run's start, at the last job's cores per wall second
+            row["job_cpu_s"] = round(row["wall_of_steps_s"] * row["job_cpu_s"] / row["job_wall_s"], 1)
+            row["job_cpu_s_estimated"] = True
     return row
 
 
