@@ -89,10 +89,53 @@ rule robust:
         "../scripts/gather.py"
 
 
+rule designs:
+    input:
+        record=record,
+        choices=expand(f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json", study=STUDIES, allow_missing=True),
+    output:
+        designs=f"{COND_DIR}/designs.json",
+    log:
+        f"logs/{NAME}/{{condition}}/designs.log",
+    conda:
+        "../envs/peh-acc.yaml"
+    script:
+        "../scripts/designs.py"
+
+
+rule design_map:
+    input:
+        designs=expand(f"{COND_DIR}/designs.json", condition=CONDITIONS),
+        robust=f"{STUDY_DIR}/robust.csv",
+    output:
+        table=report(
+            f"{STUDY_DIR}/designs.csv",
+            caption="../report/designs.rst",
+            category="Summary",
+            labels={"table": "designs of every condition"},
+        ),
+        design_map=report(
+            f"{STUDY_DIR}/design_map.png",
+            caption="../report/design_map.rst",
+            category="Summary",
+            labels={"figure": "design map"},
+        ),
+    params:
+        conditions=list(CONDITIONS),
+        study_dir=STUDY_DIR,
+    log:
+        f"logs/{NAME}/design_map.log",
+    conda:
+        "../envs/peh-acc.yaml"
+    script:
+        "../scripts/designs.py"
+
+
 rule report:
     input:
         summaries=expand(f"{STUDY_DIR}/summary_{{study}}.csv", study=STUDIES),
         robust=f"{STUDY_DIR}/robust.csv",
+        design_map=f"{STUDY_DIR}/design_map.png",
         figures=expand(f"{COND_DIR}/figures/psi.png", condition=CONDITIONS),
     output:
         REPORT,

@@ -1,0 +1,105 @@
+"""Every design of one condition from its rotation field, one-way: the voltage optimum
+at the study's load, the power optimum with its load, a power criterion, segmented
+electrodes of each wiring, and the strain-node segmentation they are measured against.
+
+The power criterion follows from :mod:`acc.periodic`: for a harmonic rotation
+difference of amplitude ``A`` the best load gives ``P = theta^2 w A^2 / (4 c L)``, so the
+power-optimal range maximises ``A^2 / (x2 - x1)``, where ACC maximises ``A / (x2 -
+x1)`` (the open-circuit voltage). Like ACC it needs the rotation field only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .baseline import strain_nodes
+from .optimum import exact_optimum
+from .params import CircuitConstants
+from .periodic import limit_cycle_spectrum, mean_power
+from .record import PsiRecord
+from .segments import best_segments, pair_power_matrix
+from .wiring import WIRINGS, design_power
+
+__all__ = ["power_criterion", "condition_designs"]
+
+
+def power_criterion(x, amplitude_pairs: np.ndarray) -> tuple[int, int]:
+    """Station pair ``(i, j)`` maximising ``A_ij^2 / (x_j - x_i)`` over ``(n, n)``
+    amplitudes (upper triangle)."""
+    n = x.size
+    i, j = np.triu_indices(n, 1)
+    k = int(np.argmax(amplitude_pairs[i, j] ** 2 / (x[j] - x[i])))
+    return int(i[k]), int(j[k])
+
+
+def _amplitudes(rec: PsiRecord, period: float) -> np.ndarray:
+    """``max_t |dpsi| - min_t``: half the peak-to-peak of every pair's rotation difference
+    over the last period, ``(n, n)``."""
+    w = rec.t >= rec.t[-1] - period
+    Q = rec.Q[:, w]
+    n = rec.x.size
+    A = np.zeros((n, n))
+    for i in range(n - 1):  # a row of pairs at a time: all at once would be (n, n, nt)
+        d = Q[i + 1 :] - Q[i]
+        A[i, i + 1 :] = 0.5 * (d.max(axis=1) - d.min(axis=1))
+    return A
+
+
+def _single_row(kind, x, i, j, R, P, P_opt, **extra):
+    return {"design": kind, "segments": 1, "wiring": "single", "x1_m": [float(x[i])],
+            "x2_m": [float(x[j])], "polarity": [1], "R_Ohm": [float(R)], "power_W": float(P),
+            "of_power_optimum_percent": 100.0 * P / P_opt, **extra}  # fmt: skip
+
+
+def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002) -> list[dict]:
+    """Rows, one a design, of one condition's limit cycle (see the module docstring).
+
+    Every row has ``design, segments, wiring, x1_m, x2_m, polarity, R_Ohm, power_W,
+    of_power_optimum_percent`` (lists: one entry a segment, one load for a single
+    load); the voltage optimum adds ``peak_voltage_V``, the segmented designs
+    ``upper_bound_W`` and ``gain_over_single_percent``.
+    """
+    x, theta, c = rec.x, rec.theta, rec.c
+    spec = limit_cycle_spectrum(rec.t, x, rec.Q)
+    P, Rm = pair_power_matrix(spec, x, c, theta)
+    iP, jP = np.unravel_index(int(np.argmax(P)), P.shape)
+    P_opt = float(P[iP, jP])
+    rows = [_single_row("power optimum", x, iP, jP, Rm[iP, jP], P_opt, P_opt)]
+    eo = exact_optimum(rec.t, x, rec.Q, CircuitConstants(theta, c, rec.R), period=spec.period)
+    iV, jV = (int(np.argmin(np.abs(x - v))) for v in eo.by_voltage)
+    Pv_study = float(mean_power(spec, spec.difference(iV, jV), c * (x[jV] - x[iV]), rec.R, theta))
+    rows.append(_single_row(
+        "voltage optimum", x, iV, jV, rec.R, Pv_study, P_opt, peak_voltage_V=eo.peak_voltage,
+        power_at_own_best_load_W=float(P[iV, jV]), own_best_load_Ohm=float(Rm[iV, jV]),
+    ))  # fmt: skip
+    iC, jC = power_criterion(x, _amplitudes(rec, spec.period))
+    rows.append(_single_row("power criterion", x, iC, jC, Rm[iC, jC], P[iC, jC], P_opt))
+    for N in segments:
+        for wiring, d in best_segments(spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm)).items():
+            rows.append({
+                "design": "segmented", "segments": d.segments, "wiring": wiring,
+                "x1_m": list(d.x1), "x2_m": list(d.x2), "polarity": list(d.polarity),
+                "R_Ohm": list(d.R_Ohm), "power_W": d.power_W,
+                "of_power_optimum_percent": 100.0 * d.power_W / P_opt,
+                "upper_bound_W": d.upper_bound_W, "requested_segments": int(N),
+                "gain_over_single_percent": 100.0 * (d.power_W / P_opt - 1.0),
+            })  # fmt: skip
+    # the strain-node segmentation: node to node over the whole beam, each segment with
+    # the polarity of its own strain (the sign of its first-harmonic rotation difference
+    # against the first segment's)
+    nodes = strain_nodes(x, rec.Q)
+    edges = np.unique(np.concatenate([[0], [int(np.argmin(np.abs(x - v))) for v in nodes], [x.size - 1]]))
+    ii, jj = edges[:-1], edges[1:]
+    Z = spec.coefficients[:, :, 0].mean(axis=0)
+    dz = Z[jj] - Z[ii]
+    s = np.where((dz * np.conj(dz[np.argmax(np.abs(dz))])).real >= 0, 1, -1)
+    for wiring in WIRINGS:
+        p, R = design_power(spec, x, c, theta, ii[None, :], jj[None, :], s[None, :], wiring)
+        rows.append({
+            "design": "strain nodes", "segments": int(ii.size), "wiring": wiring,
+            "x1_m": x[ii].tolist(), "x2_m": x[jj].tolist(), "polarity": s.tolist(),
+            "R_Ohm": np.atleast_1d(np.asarray(R)[0]).tolist(), "power_W": float(p[0]),
+            "of_power_optimum_percent": 100.0 * float(p[0]) / P_opt,
+        })  # fmt: skip
+    return rows
+

@@ -1,0 +1,278 @@
+"""The best electrode of at most ``N`` segments, for each wiring, on the station grid.
+
+``separate`` (every segment on its own best load) separates over the segments: its
+best design is found exactly by dynamic programming over the stations, from the
+matrix of every station pair's best power. The single-load wirings do not separate
+(the load sees the segments' sum). For them the first harmonic's objective is
+separated by two auxiliary variables, a phase and a scale, and each point of a grid
+over those is solved exactly by the same dynamic programme; the grid's spacing
+bounds how far the best candidate can lie below the optimum, and what the higher
+harmonics can add is bounded segment by segment. Each wired design so carries a proven
+upper bound on its wiring's optimum (:func:`best_wired`).
+
+Segments are ordered, do not overlap, and are at least ``min_gap`` apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .periodic import LimitCycleSpectrum, best_load
+from .wiring import WIRINGS, design_power
+
+__all__ = ["SegmentedDesign", "pair_power_matrix", "best_separate", "best_wired", "best_segments"]
+
+
+@dataclass(frozen=True)
+class SegmentedDesign:
+    """Segments ``[x1[n], x2[n]]`` with polarities, their wiring, load(s) and power.
+
+    ``upper_bound_W`` is the proven bound on the best design of this wiring and ``N``
+    (the power itself for ``separate``, whose optimum is exact on the grid).
+    """
+
+    wiring: str
+    x1: tuple[float, ...]
+    x2: tuple[float, ...]
+    polarity: tuple[int, ...]
+    R_Ohm: tuple[float, ...]
+    power_W: float
+    upper_bound_W: float
+
+    @property
+    def segments(self) -> int:
+        return len(self.x1)
+
+    @property
+    def gap_percent(self) -> float:
+        """How far below its proven bound the design may be, per cent."""
+        return 100.0 * (1.0 - self.power_W / self.upper_bound_W)
+
+
+def pair_power_matrix(spec: LimitCycleSpectrum, x, c: float, theta: float):
+    """Best power ``P[i, j]`` (W) and its load ``R[i, j]`` (Ohm) of every station pair
+    ``i < j``; ``-inf`` and NaN elsewhere."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    i, j = np.triu_indices(n, 1)
+    P = np.full((n, n), -np.inf)
+    Rm = np.full((n, n), np.nan)
+    for sl in np.array_split(np.arange(i.size), max(1, i.size // 20000)):
+        R, p = best_load(spec, spec.difference(i[sl], j[sl]), c * (x[j[sl]] - x[i[sl]]), theta)
+        P[i[sl], j[sl]], Rm[i[sl], j[sl]] = p, R
+    return P, Rm
+
+
+def _gap_stations(x: np.ndarray, min_gap: float) -> int:
+    """Fewest station steps that span ``min_gap`` (equally spaced stations)."""
+    if min_gap < 0:
+        raise ValueError(f"min_gap: must be >= 0 m, got {min_gap!r}")
+    h = float(np.median(np.diff(x)))
+    return max(1, int(np.ceil(min_gap / h - 1e-9)))
+
+
+def _dp(G: np.ndarray, N: int, gap: int):
+    """Exact best sum of ``G[b, i_n, j_n]`` over ``m`` ordered segments ``i_n < j_n``
+    with ``i_{n+1} - j_n >= gap``, for every ``m = 1 .. N`` and every batch ``b``.
+
+    ``F[m][j]`` is the best ``m`` segments ending at or before station ``j``; the
+    ``m``-th segment ``(i, j)`` adds ``G[i, j]`` to ``F[m-1][i - gap]``: a column maximum
+    over one ``(n, n)`` array a batch. Returns ``[(values (B,), [segments] * B)]`` for
+    ``m = 1 .. N`` (value ``-inf`` where ``m`` segments do not fit).
+    """
+    B, n, _ = G.shape
+    F = np.zeros((B, n))  # no segment yet
+    steps = []
+    for m in range(N):
+        before = np.full((B, n), -np.inf)  # best of the m earlier segments before start i
+        if m == 0:
+            before[:] = 0.0
+        else:
+            before[:, gap:] = F[:, : n - gap]
+        total = before[:, :, None] + G  # (b, start i, end j)
+        start = np.argmax(total, axis=1)
+        end = np.take_along_axis(total, start[:, None, :], axis=1)[:, 0, :]
+        F = np.maximum.accumulate(end, axis=1)
+        steps.append((start, end, F[:, -1].copy()))
+    out = []
+    for m in range(1, N + 1):
+        segs_b = []
+        for b in range(B):
+            segs, limit = [], n - 1  # the segment traced next ends at or before limit
+            for start, end, _ in steps[:m][::-1]:
+                j = int(np.argmax(end[b, : limit + 1]))
+                segs.append((int(start[b, j]), j))
+                limit = int(start[b, j]) - gap
+            segs_b.append(segs[::-1])
+        out.append((steps[m - 1][2], segs_b))
+    return out
+
+
+def best_separate(P: np.ndarray, N: int, gap: int) -> tuple[float, list[tuple[int, int]]]:
+    """The best sum of pair values ``P[i, j]`` over at most ``N`` ordered segments with
+    ``i_{n+1} - j_n >= gap``: the value and the segments (exact, :func:`_dp`)."""
+    if int(N) != N or N < 1:
+        raise ValueError(f"N: must be a positive integer, got {N!r}")
+    results = [(float(v[0]), segs[0]) for v, segs in _dp(P[None], int(N), gap)]
+    return max(results, key=lambda r: r[0])
+
+
+def _wired_value(Z: np.ndarray, L: np.ndarray, s: np.ndarray, wiring: str) -> np.ndarray:
+    """The single-harmonic objective of wired designs: ``|sum s Z|^2 / sum L``
+    (parallel) or ``|sum s Z / L|^2 / sum 1 / L`` (series); the power at the best load
+    is ``theta^2 w / c`` times it. ``Z, L, s``: ``(..., N)``."""
+    if wiring == "parallel":
+        return np.abs(np.sum(s * Z, axis=-1)) ** 2 / np.sum(L, axis=-1)
+    return np.abs(np.sum(s * Z / L, axis=-1)) ** 2 / np.sum(1.0 / L, axis=-1)
+
+
+def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
+    """Candidates for the best wired design of the single-harmonic objective, and the
+    factor that bounds the optimum: ``optimum <= best candidate / factor``.
+
+    ``|Z| = max over phi of Re(exp(-i phi) Z)`` and ``S^2 / A = max over mu of (2 mu S -
+    mu^2 A)``. For fixed ``(phi, mu)`` the objective separates over segments (segment
+    ``(i, j)`` with ``r = Re(exp(-i phi) Z)`` adds ``2 mu |r_j - r_i| - mu^2 L`` in
+    parallel, that over ``L`` in series, polarity the sign of ``r_j - r_i``) and
+    :func:`_dp` solves it exactly. At the grid point nearest the optimum's ``(phi*,
+    mu*)`` the separated value is at least ``cos^2(dphi) (1 - (sqrt(ratio) - 1)^2)`` of
+    the optimum, and every candidate's true value is at least its separated value.
+    """
+    n = x.size
+    L = x[None, :] - x[:, None]
+    valid = L > 0
+    mus = np.geomspace(mu_bounds[0], mu_bounds[1],
+                       max(2, int(np.ceil(np.log(mu_bounds[1] / mu_bounds[0]) / np.log(ratio))) + 1))
+    found = set()
+    for phi in phases:
+        r = (np.exp(-1j * phi) * Z).real
+        dR = r[None, :] - r[:, None]
+        A = np.abs(dR)
+        for batch in np.array_split(mus, max(1, mus.size // 8)):
+            mu = batch[:, None, None]
+            G = 2.0 * mu * A - mu * mu * (L if wiring == "parallel" else 1.0)
+            if wiring == "series":
+                G = G / np.where(valid, L, 1.0)
+            G = np.where(valid, G, -np.inf)
+            for _, segs_b in _dp(G, N, gap):
+                for segs in segs_b:
+                    found.add(tuple((i, j, 1 if dR[i, j] >= 0 else -1) for i, j in segs))
+    dphi = 0.5 * np.pi / len(phases)
+    factor = np.cos(dphi) ** 2 * (1.0 - (np.sqrt(ratio) - 1.0) ** 2)
+    return sorted(found), float(factor), mus.size
+
+
+def best_wired(
+    spec: LimitCycleSpectrum,
+    x,
+    c: float,
+    theta: float,
+    N: int,
+    wiring: str,
+    gap: int,
+    *,
+    phases: int = 32,
+    ratio: float = 1.1,
+):
+    """Best single-load design of at most ``N`` segments, with a proven upper bound.
+
+    Candidates come from :func:`_phase_search` on the first harmonic averaged over the
+    periods; each is evaluated exactly (every harmonic and period, the best load). The
+    optimum of the full power is bounded by ``theta^2 w / c`` times the first
+    harmonic's bound plus what the rest can add: the periods' spread about their mean
+    and the higher harmonics, each at its own best load (``max_u k^2 u / (1 + k^2 u^2)
+    = k / 2``), bounded segment by segment by Cauchy-Schwarz (:mod:`acc.wiring`) and
+    summed exactly by :func:`best_separate`.
+
+    Returns ``(ends (2 m,), polarities (m,), R, power, upper_bound)``.
+    """
+    if wiring not in WIRINGS[1:]:
+        raise ValueError(f"wiring: must be 'parallel' or 'series', got {wiring!r}")
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    C = spec.coefficients  # (P, n, K)
+    Zbar = C[:, :, 0].mean(axis=0)
+    i, j = np.triu_indices(n, 1)
+    Lp = x[j] - x[i]
+    single = np.abs(Zbar[j] - Zbar[i]) ** 2 / Lp  # N = 1 of both wirings
+    V1 = float(single.max())
+    slope = float(np.max(np.abs(np.diff(Zbar)) / np.diff(x)))
+    tv = float(np.sum(np.abs(np.diff(Zbar))))
+    lo = V1 / tv if wiring == "parallel" else V1 / (N * slope)
+    cands, factor, nmu = _phase_search(
+        Zbar, x, int(N), gap, wiring, np.arange(phases) * np.pi / phases, ratio, (lo, slope)
+    )
+    best = (-np.inf, None, None, None)
+    V1_best = 0.0
+    by_m: dict[int, list] = {}
+    for cand in cands:
+        by_m.setdefault(len(cand), []).append(cand)
+    for m, group in by_m.items():
+        arr = np.array(group)  # (g, m, 3)
+        ii, jj, ss = arr[..., 0], arr[..., 1], arr[..., 2]
+        V1_best = max(V1_best, float(np.max(_wired_value(Zbar[jj] - Zbar[ii], x[jj] - x[ii], ss, wiring))))
+        P, R = design_power(spec, x, c, theta, ii, jj, ss, wiring)
+        k = int(np.argmax(P))
+        if P[k] > best[0]:
+            best = (float(P[k]), arr[k], float(np.asarray(R)[k]), m)
+    # what the periods' spread and the higher harmonics can add, segment by segment
+    D = C[:, j] - C[:, i]  # (P, pairs, K)
+    spread = np.mean(np.abs(D[:, :, 0] - (Zbar[j] - Zbar[i])) ** 2, axis=0)
+    k = np.arange(2, C.shape[2] + 1)
+    higher = np.sum(k * np.mean(np.abs(D[:, :, 1:]) ** 2, axis=0), axis=-1)
+    T = np.full((n, n), -np.inf)
+    T[i, j] = (spread + higher) / Lp
+    tail, _ = best_separate(T, int(N), gap)
+    bound = theta**2 * spec.omega / c * (V1_best / factor + tail)
+    power, arr, R, _ = best
+    ends = np.column_stack([arr[:, 0], arr[:, 1]]).ravel()
+    return ends, arr[:, 2].astype(int), R, power, float(bound)
+
+
+def best_segments(
+    spec: LimitCycleSpectrum,
+    x,
+    c: float,
+    theta: float,
+    N: int,
+    *,
+    min_gap: float = 0.0,
+    pair_power: tuple[np.ndarray, np.ndarray] | None = None,
+) -> dict[str, SegmentedDesign]:
+    """The best ``N``-segment design of each wiring: ``{wiring: SegmentedDesign}``.
+
+    Parameters
+    ----------
+    spec : LimitCycleSpectrum
+    x : (nx,) array, m
+        Equally spaced stations (the segment ends).
+    c : float, F/m
+    theta : float, N m/V
+    N : int
+        Segments.
+    min_gap : float, m
+        Least distance between neighbouring segments.
+    pair_power : (P, R), optional
+        :func:`pair_power_matrix` of this spectrum, when already computed.
+    """
+    x = np.asarray(x, dtype=float)
+    gap = _gap_stations(x, min_gap)
+    P, Rm = pair_power if pair_power is not None else pair_power_matrix(spec, x, c, theta)
+    value, segs = best_separate(P, N, gap)
+    i = [a for a, _ in segs]
+    j = [b for _, b in segs]
+    out = {
+        "separate": SegmentedDesign(
+            "separate", tuple(x[i]), tuple(x[j]), (1,) * len(segs),
+            tuple(float(Rm[a, b]) for a, b in segs), value, value,
+        )  # fmt: skip
+    }
+    for wiring in WIRINGS[1:]:
+        ends, s, R, power, bound = best_wired(spec, x, c, theta, N, wiring, gap)
+        out[wiring] = SegmentedDesign(
+            wiring, tuple(x[ends[0::2]]), tuple(x[ends[1::2]]), tuple(int(v) for v in s),
+            (R,), power, min(bound, value),
+        )  # fmt: skip
+    return out

@@ -1,0 +1,150 @@
+"""Designs beyond the paper's question, one-way from the study's rotation fields.
+
+Rule ``designs`` (one condition): every design of :func:`acc.designs.condition_designs`,
+and the power of the study's ACC choices, into ``designs.json``.
+
+Rule ``design_map`` (all conditions): one table (``designs.csv``, one row a condition and
+design) and the design map: the best designs over (v, rho) and along the beam, with the
+robust designs drawn on it.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from acc.designs import condition_designs  # noqa: E402
+from acc.periodic import limit_cycle_spectrum, mean_power  # noqa: E402
+from acc.record import load_record  # noqa: E402
+from acc.segments import pair_power_matrix  # noqa: E402
+from peh_io import write_text  # noqa: E402
+
+
+def one_condition(record, choices, out):
+    rec = load_record(record, 0.0)
+    if rec.outcome is not None:  # no flutter: nothing to harvest, nothing to design
+        write_text(out, json.dumps({"outcome": rec.outcome, "designs": []}, indent=1))
+        return
+    rows = condition_designs(rec)
+    opt = next(r for r in rows if r["design"] == "power optimum")["power_W"]
+    spec = limit_cycle_spectrum(rec.t, rec.x, rec.Q)
+    P, Rm = pair_power_matrix(spec, rec.x, rec.c, rec.theta)
+    for path in choices:
+        ch = json.loads(Path(path).read_text())
+        i, j = (int(np.argmin(np.abs(rec.x - ch["chosen"][k]))) for k in ("x1_m", "x2_m"))
+        at_study = float(mean_power(spec, spec.difference(i, j), rec.c * (rec.x[j] - rec.x[i]),
+                                    rec.R, rec.theta))  # fmt: skip
+        rows.append({
+            "design": f"ACC {ch['study']} study", "segments": 1, "wiring": "single",
+            "x1_m": [float(rec.x[i])], "x2_m": [float(rec.x[j])], "polarity": [1],
+            "R_Ohm": [float(rec.R)], "power_W": at_study,
+            "of_power_optimum_percent": 100.0 * at_study / opt,
+            "peak_voltage_V": ch["chosen"]["peak_voltage_V"],
+            "power_at_own_best_load_W": float(P[i, j]), "own_best_load_Ohm": float(Rm[i, j]),
+        })  # fmt: skip
+    write_text(out, json.dumps({"period_s": spec.period, "designs": rows}, indent=1))
+
+
+def _scene(cond_dir):
+    fluid = json.loads((cond_dir / "scene.json").read_text())["fluid"]
+    return float(fluid["inlet_velocity"]), float(fluid["density"])
+
+
+def gather(conditions, study_dir, robust_csv, out_csv, out_png):
+    table, conds = [], []
+    for c in conditions:
+        d = json.loads((study_dir / c / "designs.json").read_text())
+        if not d["designs"]:
+            continue
+        v, rho = _scene(study_dir / c)
+        conds.append({"condition": c, "v": v, "rho": rho, "f": 1.0 / d["period_s"], "rows": d["designs"]})
+        for r in d["designs"]:
+            table.append({"condition": c, "inlet_velocity_m_s": v, "density_kg_m3": rho,
+                          "frequency_hz": 1.0 / d["period_s"],
+                          **{k: (";".join(f"{x:.6g}" for x in val) if isinstance(val, list) else val)
+                             for k, val in r.items()}})  # fmt: skip
+    keys = []
+    for r in table:
+        keys += [k for k in r if k not in keys]
+    tmp = Path(str(out_csv) + ".tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(table)
+    tmp.replace(out_csv)
+    with open(robust_csv, newline="") as f:
+        robust = [r for r in csv.DictReader(f) if r.get("objective") == "power"]
+    design_map(conds, robust, out_png)
+
+
+def _pick(rows, design, wiring=None, segments=None):
+    for r in rows:
+        if r["design"] == design and (wiring is None or r["wiring"] == wiring) and (
+            segments is None or r.get("requested_segments", r["segments"]) == segments
+        ):
+            return r
+    return None
+
+
+def design_map(conds, robust, path):
+    fig, (a, b) = plt.subplots(1, 2, figsize=(13, 5.2), constrained_layout=True,
+                               gridspec_kw={"width_ratios": [1, 1.35]})  # fmt: skip
+    fast = [c["f"] > 20.0 for c in conds]  # the two flutter branches: 22-25 and 13-17 Hz
+    P = np.array([_pick(c["rows"], "power optimum")["power_W"] for c in conds])
+    for branch, marker, label in ((True, "o", "fast branch (22-25 Hz)"), (False, "s", "slow branch (13-17 Hz)")):
+        k = [n for n, f in enumerate(fast) if f == branch]
+        if k:
+            sc = a.scatter([conds[n]["v"] for n in k], [conds[n]["rho"] for n in k], c=P[k],
+                           cmap="viridis", vmin=P.min(), vmax=P.max(), s=90, marker=marker,
+                           edgecolors="k", label=label)  # fmt: skip
+    for c in conds:
+        r = _pick(c["rows"], "power optimum")
+        a.annotate(f"[{r['x1_m'][0]:.2f}, {r['x2_m'][0]:.2f}]\n{r['R_Ohm'][0]:.0f} Ohm",
+                   (c["v"], c["rho"]), fontsize=6.5, xytext=(6, 4), textcoords="offset points")  # fmt: skip
+    fig.colorbar(sc, ax=a, label="power at the power-optimal range and load (W)")
+    a.set_xlabel("inlet velocity v (m/s)")
+    a.set_ylabel("fluid density rho (kg/m^3)")
+    a.legend(fontsize=7, loc="lower left")
+    a.set_title("power-optimal electrode and load over (v, rho)", fontsize=9)
+    order = np.argsort([c["v"] for c in conds])
+    for y, n in enumerate(order):
+        rows = conds[n]["rows"]
+        for design, kw in (("voltage optimum", dict(color="tab:red", lw=2)),
+                           ("power optimum", dict(color="tab:blue", lw=6, alpha=0.7))):
+            r = _pick(rows, design)
+            b.plot([r["x1_m"][0], r["x2_m"][0]], [y + (0.22 if design == "voltage optimum" else 0)] * 2,
+                   solid_capstyle="butt", **kw)  # fmt: skip
+        seg = _pick(rows, "segmented", "separate", 3)
+        for x1, x2 in zip(seg["x1_m"], seg["x2_m"], strict=True):
+            b.plot([x1, x2], [y - 0.25] * 2, color="tab:green", lw=4, solid_capstyle="butt")
+    for goal, style in (("worst_case", "--"), ("mean", ":")):
+        g = [r for r in robust if r["goal"] == goal]
+        if g:
+            for xv in (float(g[0]["x1_m"]), float(g[0]["x2_m"])):
+                b.axvline(xv, color="k", ls=style, lw=1)
+    b.set_yticks(range(len(order)),
+                 [f"{conds[n]['condition']} ({'fast' if fast[n] else 'slow'})" for n in order], fontsize=7)  # fmt: skip
+    b.set_xlabel("x along the flag (m)")
+    b.plot([], [], color="tab:red", lw=2, label="voltage optimum at the study's load")
+    b.plot([], [], color="tab:blue", lw=6, alpha=0.7, label="power optimum (its own load)")
+    b.plot([], [], color="tab:green", lw=4, label="3 segments, each on its own load")
+    b.plot([], [], color="k", ls="--", lw=1, label="robust design: worst case")
+    b.plot([], [], color="k", ls=":", lw=1, label="robust design: mean")
+    b.legend(fontsize=7, loc="upper left")
+    b.set_title("the best electrodes of each condition, conditions by v", fontsize=9)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sm = snakemake  # noqa: F821 (the snakemake object)
+    if "design_map" in sm.output.keys():
+        gather(list(sm.params.conditions), Path(sm.params.study_dir), sm.input.robust,
+               sm.output.table, sm.output.design_map)  # fmt: skip
+    else:
+        one_condition(sm.input.record, list(sm.input.choices), sm.output.designs)
