@@ -18,6 +18,12 @@ Exact optimum (:mod:`acc.optimum`)
     :func:`exact_optimum`, :func:`optimal_resistance`
 Studies and ranking (:mod:`acc.rank`, command line ``python -m acc rank``)
     :func:`rank_study`
+Designs beyond the paper, on a limit cycle's spectrum
+    :mod:`acc.periodic` (the circuit's periodic state, exact, with a continuous load),
+    :mod:`acc.wiring` (segments on their own loads, in parallel, in series),
+    :mod:`acc.segments` (the best segments: exact on the stations, or with a proven
+    bound), :mod:`acc.designs` (every design of one condition),
+    :mod:`acc.robust` (one design for every condition)
 Euler-Bernoulli cantilever modes: :mod:`acc.modes`
 """
 

@@ -75,7 +75,9 @@ def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002
     iC, jC = power_criterion(x, _amplitudes(rec, spec.period))
     rows.append(_single_row("power criterion", x, iC, jC, Rm[iC, jC], P[iC, jC], P_opt))
     for N in segments:
-        for wiring, d in best_segments(spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm)).items():
+        for wiring, d in best_segments(
+            spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm)
+        ).items():
             rows.append({
                 "design": "segmented", "segments": d.segments, "wiring": wiring,
                 "x1_m": list(d.x1), "x2_m": list(d.x2), "polarity": list(d.polarity),
@@ -88,7 +90,9 @@ def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002
     # the polarity of its own strain (the sign of its first-harmonic rotation difference
     # against the first segment's)
     nodes = strain_nodes(x, rec.Q)
-    edges = np.unique(np.concatenate([[0], [int(np.argmin(np.abs(x - v))) for v in nodes], [x.size - 1]]))
+    edges = np.unique(
+        np.concatenate([[0], [int(np.argmin(np.abs(x - v))) for v in nodes], [x.size - 1]])
+    )
     ii, jj = edges[:-1], edges[1:]
     Z = spec.coefficients[:, :, 0].mean(axis=0)
     dz = Z[jj] - Z[ii]
@@ -102,4 +106,3 @@ def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002
             "of_power_optimum_percent": 100.0 * float(p[0]) / P_opt,
         })  # fmt: skip
     return rows
-

@@ -62,7 +62,9 @@ def _power_at(a, omega, C, theta, R):
     """``(pairs, conditions)`` power at loads ``R (pairs,)``: weights ``a (pairs, cond, K)``."""
     k2 = np.arange(1, a.shape[-1] + 1) ** 2
     u = (omega[None, :] * (R * C)[:, None])[..., None]  # (pairs, cond, 1)
-    return 2.0 * theta**2 * omega[None, :] / C[:, None] * np.sum(a * u / (1.0 + k2 * u * u), axis=-1)
+    return (
+        2.0 * theta**2 * omega[None, :] / C[:, None] * np.sum(a * u / (1.0 + k2 * u * u), axis=-1)
+    )
 
 
 def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
@@ -74,7 +76,9 @@ def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
     i, j = np.triu_indices(x.size, 1)
     C = c * (x[j] - x[i])
     # every condition's best load lies in u_c = w_c R C in [1/K, 1]: one grid in ln(R C)
-    s = np.linspace(math.log(1.0 / (K * omega.max())) - 0.1, math.log(1.0 / omega.min()) + 0.1, grid)
+    s = np.linspace(
+        math.log(1.0 / (K * omega.max())) - 0.1, math.log(1.0 / omega.min()) + 0.1, grid
+    )
     h = s[1] - s[0]
     best_grid = np.empty(i.size)
     arg_grid = np.empty(i.size, dtype=int)
@@ -106,7 +110,12 @@ def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
     k = keep[b]
     R = float(math.exp(sv[b]) / C[k])
     per_cond = _power_at(a[b : b + 1], omega, C[k : k + 1], theta, np.array([R]))[0]
-    return (float(x[i[k]]), float(x[j[k]])), R, dict(zip(names, per_cond.tolist(), strict=True)), keep.size
+    return (
+        (float(x[i[k]]), float(x[j[k]])),
+        R,
+        dict(zip(names, per_cond.tolist(), strict=True)),
+        keep.size,
+    )
 
 
 def _weights_block(spectra, names, i, j):

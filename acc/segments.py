@@ -140,11 +140,13 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
     mu*)`` the separated value is at least ``cos^2(dphi) (1 - (sqrt(ratio) - 1)^2)`` of
     the optimum, and every candidate's true value is at least its separated value.
     """
-    n = x.size
     L = x[None, :] - x[:, None]
     valid = L > 0
-    mus = np.geomspace(mu_bounds[0], mu_bounds[1],
-                       max(2, int(np.ceil(np.log(mu_bounds[1] / mu_bounds[0]) / np.log(ratio))) + 1))
+    mus = np.geomspace(
+        mu_bounds[0],
+        mu_bounds[1],
+        max(2, int(np.ceil(np.log(mu_bounds[1] / mu_bounds[0]) / np.log(ratio))) + 1),
+    )
     found = set()
     for phi in phases:
         r = (np.exp(-1j * phi) * Z).real
@@ -212,7 +214,9 @@ def best_wired(
     for m, group in by_m.items():
         arr = np.array(group)  # (g, m, 3)
         ii, jj, ss = arr[..., 0], arr[..., 1], arr[..., 2]
-        V1_best = max(V1_best, float(np.max(_wired_value(Zbar[jj] - Zbar[ii], x[jj] - x[ii], ss, wiring))))
+        V1_best = max(
+            V1_best, float(np.max(_wired_value(Zbar[jj] - Zbar[ii], x[jj] - x[ii], ss, wiring)))
+        )
         P, R = design_power(spec, x, c, theta, ii, jj, ss, wiring)
         k = int(np.argmax(P))
         if P[k] > best[0]:
@@ -265,8 +269,13 @@ def best_segments(
     j = [b for _, b in segs]
     out = {
         "separate": SegmentedDesign(
-            "separate", tuple(x[i]), tuple(x[j]), (1,) * len(segs),
-            tuple(float(Rm[a, b]) for a, b in segs), value, value,
+            "separate",
+            tuple(x[i]),
+            tuple(x[j]),
+            (1,) * len(segs),
+            tuple(float(Rm[a, b]) for a, b in segs),
+            value,
+            value,
         )  # fmt: skip
     }
     for wiring in WIRINGS[1:]:

@@ -46,7 +46,8 @@ def condition_row(cond_dir: Path, mesh: bool = False) -> dict | None:
         if summary.exists() and "resumed_from" in json.loads(summary.read_text()):
             # the benchmark file holds the last job only; the steps' wall time covers
             # every job since the run's start, at the last job's cores per wall second
-            row["job_cpu_s"] = round(row["wall_of_steps_s"] * row["job_cpu_s"] / row["job_wall_s"], 1)
+            ratio = row["job_cpu_s"] / row["job_wall_s"]
+            row["job_cpu_s"] = round(row["wall_of_steps_s"] * ratio, 1)
             row["job_cpu_s_estimated"] = True
     return row
 

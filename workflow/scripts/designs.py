@@ -23,6 +23,7 @@ from acc.periodic import limit_cycle_spectrum, mean_power  # noqa: E402
 from acc.record import load_record  # noqa: E402
 from acc.segments import pair_power_matrix  # noqa: E402
 from peh_io import write_text  # noqa: E402
+from peh_signals import NotLimitCycleError  # noqa: E402
 
 
 def one_condition(record, choices, out):
@@ -30,12 +31,18 @@ def one_condition(record, choices, out):
     if rec.outcome is not None:  # no flutter: nothing to harvest, nothing to design
         write_text(out, json.dumps({"outcome": rec.outcome, "designs": []}, indent=1))
         return
-    rows = condition_designs(rec)
+    try:
+        rows = condition_designs(rec)
+    except NotLimitCycleError as exc:  # a record that ends before its limit cycle settles
+        write_text(out, json.dumps({"outcome": str(exc), "designs": []}, indent=1))
+        return
     opt = next(r for r in rows if r["design"] == "power optimum")["power_W"]
     spec = limit_cycle_spectrum(rec.t, rec.x, rec.Q)
     P, Rm = pair_power_matrix(spec, rec.x, rec.c, rec.theta)
     for path in choices:
         ch = json.loads(Path(path).read_text())
+        if ch.get("chosen") is None:
+            continue
         i, j = (int(np.argmin(np.abs(rec.x - ch["chosen"][k]))) for k in ("x1_m", "x2_m"))
         at_study = float(mean_power(spec, spec.difference(i, j), rec.c * (rec.x[j] - rec.x[i]),
                                     rec.R, rec.theta))  # fmt: skip
@@ -62,12 +69,13 @@ def gather(conditions, study_dir, robust_csv, out_csv, out_png):
         if not d["designs"]:
             continue
         v, rho = _scene(study_dir / c)
-        conds.append({"condition": c, "v": v, "rho": rho, "f": 1.0 / d["period_s"], "rows": d["designs"]})
+        conds.append(
+            {"condition": c, "v": v, "rho": rho, "f": 1.0 / d["period_s"], "rows": d["designs"]}
+        )
         for r in d["designs"]:
             table.append({"condition": c, "inlet_velocity_m_s": v, "density_kg_m3": rho,
                           "frequency_hz": 1.0 / d["period_s"],
-                          **{k: (";".join(f"{x:.6g}" for x in val) if isinstance(val, list) else val)
-                             for k, val in r.items()}})  # fmt: skip
+                          **{k: _cell(val) for k, val in r.items()}})  # fmt: skip
     keys = []
     for r in table:
         keys += [k for k in r if k not in keys]
@@ -82,10 +90,17 @@ def gather(conditions, study_dir, robust_csv, out_csv, out_png):
     design_map(conds, robust, out_png)
 
 
+def _cell(value):
+    """A CSV cell: lists (one value a segment) joined by ';'."""
+    return ";".join(f"{v:.6g}" for v in value) if isinstance(value, list) else value
+
+
 def _pick(rows, design, wiring=None, segments=None):
     for r in rows:
-        if r["design"] == design and (wiring is None or r["wiring"] == wiring) and (
-            segments is None or r.get("requested_segments", r["segments"]) == segments
+        if (
+            r["design"] == design
+            and (wiring is None or r["wiring"] == wiring)
+            and (segments is None or r.get("requested_segments", r["segments"]) == segments)
         ):
             return r
     return None
@@ -96,7 +111,10 @@ def design_map(conds, robust, path):
                                gridspec_kw={"width_ratios": [1, 1.35]})  # fmt: skip
     fast = [c["f"] > 20.0 for c in conds]  # the two flutter branches: 22-25 and 13-17 Hz
     P = np.array([_pick(c["rows"], "power optimum")["power_W"] for c in conds])
-    for branch, marker, label in ((True, "o", "fast branch (22-25 Hz)"), (False, "s", "slow branch (13-17 Hz)")):
+    for branch, marker, label in (
+        (True, "o", "fast branch (22-25 Hz)"),
+        (False, "s", "slow branch (13-17 Hz)"),
+    ):
         k = [n for n, f in enumerate(fast) if f == branch]
         if k:
             sc = a.scatter([conds[n]["v"] for n in k], [conds[n]["rho"] for n in k], c=P[k],
@@ -105,7 +123,8 @@ def design_map(conds, robust, path):
     for c in conds:
         r = _pick(c["rows"], "power optimum")
         a.annotate(f"[{r['x1_m'][0]:.2f}, {r['x2_m'][0]:.2f}]\n{r['R_Ohm'][0]:.0f} Ohm",
-                   (c["v"], c["rho"]), fontsize=6.5, xytext=(6, 4), textcoords="offset points")  # fmt: skip
+                   (c["v"], c["rho"]), fontsize=6.5, xytext=(6, 4),
+                   textcoords="offset points")  # fmt: skip
     fig.colorbar(sc, ax=a, label="power at the power-optimal range and load (W)")
     a.set_xlabel("inlet velocity v (m/s)")
     a.set_ylabel("fluid density rho (kg/m^3)")
@@ -114,10 +133,13 @@ def design_map(conds, robust, path):
     order = np.argsort([c["v"] for c in conds])
     for y, n in enumerate(order):
         rows = conds[n]["rows"]
-        for design, kw in (("voltage optimum", dict(color="tab:red", lw=2)),
-                           ("power optimum", dict(color="tab:blue", lw=6, alpha=0.7))):
+        for design, kw in (
+            ("voltage optimum", dict(color="tab:red", lw=2)),
+            ("power optimum", dict(color="tab:blue", lw=6, alpha=0.7)),
+        ):
             r = _pick(rows, design)
-            b.plot([r["x1_m"][0], r["x2_m"][0]], [y + (0.22 if design == "voltage optimum" else 0)] * 2,
+            dy = 0.22 if design == "voltage optimum" else 0.0
+            b.plot([r["x1_m"][0], r["x2_m"][0]], [y + dy] * 2,
                    solid_capstyle="butt", **kw)  # fmt: skip
         seg = _pick(rows, "segmented", "separate", 3)
         for x1, x2 in zip(seg["x1_m"], seg["x2_m"], strict=True):
@@ -128,14 +150,15 @@ def design_map(conds, robust, path):
             for xv in (float(g[0]["x1_m"]), float(g[0]["x2_m"])):
                 b.axvline(xv, color="k", ls=style, lw=1)
     b.set_yticks(range(len(order)),
-                 [f"{conds[n]['condition']} ({'fast' if fast[n] else 'slow'})" for n in order], fontsize=7)  # fmt: skip
+                 [f"{conds[n]['condition']} ({'fast' if fast[n] else 'slow'})" for n in order],
+                 fontsize=7)  # fmt: skip
     b.set_xlabel("x along the flag (m)")
     b.plot([], [], color="tab:red", lw=2, label="voltage optimum at the study's load")
     b.plot([], [], color="tab:blue", lw=6, alpha=0.7, label="power optimum (its own load)")
     b.plot([], [], color="tab:green", lw=4, label="3 segments, each on its own load")
     b.plot([], [], color="k", ls="--", lw=1, label="robust design: worst case")
     b.plot([], [], color="k", ls=":", lw=1, label="robust design: mean")
-    b.legend(fontsize=7, loc="upper left")
+    b.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3)
     b.set_title("the best electrodes of each condition, conditions by v", fontsize=9)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -145,6 +145,112 @@ def cost_rows(study_dir, conditions, kinds):
     return rows
 
 
+def robust_section(rr):
+    L = [
+        "### One design for every condition (one-way, from the same psi fields)",
+        "",
+        "Exact over every pair of the 581 stations; for power the load is continuous, for "
+        "voltage it is the study's. Power and load are for the scene's `beam.width` (the "
+        "paper's plane model: 1 m): the power scales with the width, the optimal R with "
+        "its inverse.",
+        "",
+    ]
+    for objective, unit in (("power", "W"), ("voltage", "V")):
+        for goal in ("worst_case", "mean"):
+            g = [r for r in rr if r["goal"] == goal and r.get("objective", "power") == objective]
+            if not g:
+                continue
+            L += [
+                f"Best {goal.replace('_', '-')} {objective}: electrode "
+                f"{rng(g[0]['x1_m'], g[0]['x2_m'])} m with R = {fmt(g[0]['R_Ohm'], '.3g')} Ohm.",
+                "",
+            ]
+            L += table(
+                ["condition", f"{objective} ({unit})", f"own best ({unit})", "loss (%)"],
+                [[r["condition"], fmt(r["value"], ".3g"), fmt(r["own_best"], ".3g"),
+                  fmt(r["loss_percent"], ".1f")] for r in g],
+            )  # fmt: skip
+    return L
+
+
+def _design(rows, design, wiring=None, segments=None):
+    for r in rows:
+        if (
+            r["design"] == design
+            and (wiring is None or r["wiring"] == wiring)
+            and (segments is None or r.get("requested_segments") == segments)
+        ):
+            return r
+    return None
+
+
+def design_section(study_dir, name, conditions):
+    """The design map: per condition the voltage and power optima, the power criterion,
+    segmented electrodes and what the study's ACC choice leaves."""
+    found = {c: json.loads((study_dir / c / "designs.json").read_text())
+             for c in conditions if (study_dir / c / "designs.json").exists()}  # fmt: skip
+    if not found:
+        return []
+    L = [
+        "## Design map (one-way, beyond the paper's question)",
+        "",
+        f"![design map]({name}/design_map.png)",
+        "",
+        "Left: each condition at its (v, rho), circles for the fast flutter branch "
+        "(22-25 Hz), squares for the slow one (13-17 Hz), coloured by the power of its "
+        "power-optimal range and load. Right: along the flag, per condition, the voltage "
+        "optimum at the study's load, the power optimum and the best three segments on "
+        "their own loads; dashed and dotted: the robust range (worst case, mean).",
+        "",
+        "Per condition (power in W, for the scene's width): the power optimum over every "
+        "station pair and a continuous load; the power criterion (max A^2 / (x2 - x1) "
+        "from psi alone; A the rotation difference's amplitude); what the study's ACC "
+        "choice (tip study) harvests at the study's load and at its own best load; the "
+        "best 3 segments on their own loads (exact on the stations), and in parallel and "
+        "in series on one load (the best found, and how far below its proven bound).",
+        "",
+    ]
+    body = []
+    for c, d in found.items():
+        rows = d["designs"]
+        if not rows:
+            body.append([c] + ["-"] * 9)
+            continue
+        po = _design(rows, "power optimum")
+        pc = _design(rows, "power criterion")
+        tip = _design(rows, "ACC tip study")
+        sep = _design(rows, "segmented", "separate", 3)
+        wired = [_design(rows, "segmented", w, 3) for w in ("parallel", "series")]
+        best_w = max((w for w in wired if w), key=lambda r: r["power_W"], default=None)
+        gap = (100.0 * (1 - best_w["power_W"] / best_w["upper_bound_W"])) if best_w else None
+        same = pc and pc["x1_m"] == po["x1_m"] and pc["x2_m"] == po["x2_m"]
+        tip_own = 100 * tip["power_at_own_best_load_W"] / po["power_W"] if tip else None
+        pc_text = "same" if same else "-"
+        if pc and not same:
+            pc_text = f"{rng(pc['x1_m'][0], pc['x2_m'][0])}: {pc['of_power_optimum_percent']:.1f} %"
+        sep_text = (
+            f"{sep['power_W']:.3g} (+{sep['gain_over_single_percent']:.0f} %)" if sep else "-"
+        )
+        body.append([
+            c, f"{1.0 / d['period_s']:.1f}",
+            f"{rng(po['x1_m'][0], po['x2_m'][0])}, {fmt(po['R_Ohm'][0], '.3g')} Ohm",
+            fmt(po["power_W"], ".3g"),
+            pc_text,
+            f"{tip['of_power_optimum_percent']:.2g} / {tip_own:.0f} %" if tip else "-",
+            sep_text,
+            (f"{best_w['wiring']}, {best_w['segments']} seg.: "
+             f"+{fmt(best_w['gain_over_single_percent'], '.1f')} %" if best_w else "-"),
+            fmt(gap, ".1f"),
+        ])  # fmt: skip
+    L += table(
+        ["condition", "f (Hz)", "power optimum", "power (W)", "power criterion",
+         "ACC tip choice: at study load / own load", "3 segments, own loads (W)",
+         "best on one load", "its bound gap (%)"],
+        body,
+    )  # fmt: skip
+    return L
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", required=True)
@@ -235,36 +341,8 @@ def main():
             L += table(head, body)
         robust = study_dir / "robust.csv"
         if study == args.studies[0] and robust.exists():
-            rr = read_csv(robust)
-            L += [
-                "### One design for every condition (one-way, from the same psi fields)",
-                "",
-                "Power and load are for the scene's `beam.width` (the paper's plane model: "
-                "1 m): the power scales with the width, the optimal R with its inverse.",
-                "",
-            ]
-            for goal in ("worst_case", "mean"):
-                g = [r for r in rr if r["goal"] == goal]
-                if not g:
-                    continue
-                L += [
-                    f"Best {goal.replace('_', '-')} power: electrode "
-                    f"{rng(g[0]['x1_m'], g[0]['x2_m'])} m with "
-                    f"R = {fmt(g[0]['R_Ohm'], '.3g')} Ohm.",
-                    "",
-                ]
-                L += table(
-                    ["condition", "power (W)", "own best (W)", "loss (%)"],
-                    [
-                        [
-                            r["condition"],
-                            fmt(r["power_W"], ".3g"),
-                            fmt(r["own_best_W"], ".3g"),
-                            fmt(r["loss_percent"], ".1f"),
-                        ]
-                        for r in g
-                    ],
-                )
+            L += robust_section(read_csv(robust))
+    L += design_section(study_dir, args.name, done)
     L += ["## Conditions", ""]
     for c in done:
         d = study_dir / c

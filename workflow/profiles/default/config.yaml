@@ -19,4 +19,7 @@ set-resources:
   gather:
     mem_mb: 2000
   robust:
-    mem_mb: 4000
+    mem_mb: 2000
+  designs:
+    # 540 MB measured a condition (/usr/bin/time, the default study's records)
+    mem_mb: 1500

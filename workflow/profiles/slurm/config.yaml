@@ -25,6 +25,10 @@ default-resources:
 #              condition that needs its whole time.span) and 1000 MB (about 4x)
 #   warm_range  4 jobs, at most 165 s and 281 MB -> 30 min, 1000 MB
 #   acc_rank   24 jobs, at most 2.5 s and 164 MB -> 10 min, 500 MB
+#   designs, robust (measured by hand, /usr/bin/time, 1e4c4ed+, the default study's
+#              records, a 2-core machine shared with a 2-rank fluid run): designs 26 s
+#              and 540 MB a condition -> 10 min, 2000 MB; robust 117 s and 234 MB for 12
+#              conditions -> 20 min, 2000 MB
 # A finer accuracy level costs more a period (medium about 6x coarse,
 # benchmarks/measured/accuracy_runs.json): raise fsi's runtime for it
 # (--set-resources fsi:runtime=MINUTES).
@@ -41,4 +45,11 @@ set-resources:
     runtime: 10
     mem_mb: 500
   robust:
-    mem_mb: 8000
+    runtime: 20
+    mem_mb: 2000
+  designs:
+    runtime: 10
+    mem_mb: 2000
+  design_map:
+    runtime: 10
+    mem_mb: 1000
