@@ -281,7 +281,46 @@ def static_motion() -> str:
     return _md_table(head, body)
 
 
+def designs_summary() -> str:
+    """The default study's designs beyond the paper (benchmarks/designs_record.py)."""
+    rec = _load("designs_flag.json")
+    rows, rb = rec["rows"], rec["robust"]
+    n = len(rows)
+    same = sum(1 for r in rows if r["power_criterion_same_range"])
+    pcrit = [r["power_criterion_percent"] for r in rows]
+    tip = [r["acc_tip_power_percent"] for r in rows if "acc_tip_power_percent" in r]
+    tip_own = [r["acc_tip_own_load_percent"] for r in rows if "acc_tip_own_load_percent" in r]
+    sep3 = [r["seg3_separate_gain_percent"] for r in rows]
+    wired = [max(r["seg3_parallel_gain_percent"], r["seg3_series_gain_percent"]) for r in rows]
+    gaps = [min(r["seg3_parallel_bound_gap_percent"], r["seg3_series_bound_gap_percent"]) for r in rows]
+    nodes = [r["strain_nodes_separate_percent"] for r in rows]
+    lines = [
+        f"- Measured on {n} conditions of the default study (commit {rec['commit']}), one-way, "
+        "power per metre of width.",
+        f"- The power criterion (max A^2 / (x2 - x1) from psi alone) picks the exact power "
+        f"optimum in {same} of {n} conditions and {_span(pcrit, '.1f')} % of it in all.",
+        f"- The tip study's ACC range at the study's 50 kOhm harvests {_span(tip, '.2f')} % of "
+        f"the power optimum; on its own best load {_span(tip_own, '.0f')} %.",
+        f"- Three segments on their own loads: +{_span(sep3, '.0f')} % over the best single "
+        f"range (exact on the 581 stations); the strain-node segmentation on own loads "
+        f"{_span(nodes, '.0f')} % of the single optimum.",
+        f"- Three segments on one load (parallel or series, the better): "
+        f"+{_span(wired, '.1f')} %, each within {_span(gaps, '.1f')} % of its proven bound.",
+    ]
+    for key, label in (("power_worst_case", "worst-case power"), ("power_mean", "mean power"),
+                       ("voltage_worst_case", "worst-case voltage at 50 kOhm")):  # fmt: skip
+        d = rb[key]
+        loss = list(d["loss_percent"].values())
+        lines.append(
+            f"- Robust design, {label}: [{d['x1_m']:.3f}, {d['x2_m']:.3f}] m, "
+            f"R = {d['R_Ohm']:.3g} Ohm; loss against each condition's own best "
+            f"{_span(loss, '.1f')} %."
+        )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "designs_summary": designs_summary,
     "static_motion": static_motion,
     "accuracy_linear": accuracy_linear,
     "outcome_v6": outcome_v6,

@@ -107,6 +107,14 @@ def _pick(rows, design, wiring=None, segments=None):
 
 
 def design_map(conds, robust, path):
+    if not conds:  # no condition flutters: a map that says so
+        fig, ax = plt.subplots(figsize=(6, 2))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "no condition reached a limit cycle: no design to map",
+                ha="center", va="center")  # fmt: skip
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return
     fig, (a, b) = plt.subplots(1, 2, figsize=(13, 5.2), constrained_layout=True,
                                gridspec_kw={"width_ratios": [1, 1.35]})  # fmt: skip
     fast = [c["f"] > 20.0 for c in conds]  # the two flutter branches: 22-25 and 13-17 Hz
