@@ -120,9 +120,6 @@ rule design_map:
             category="Summary",
             labels={"figure": "design map"},
         ),
-    params:
-        conditions=list(CONDITIONS),
-        study_dir=STUDY_DIR,
     log:
         f"logs/{NAME}/design_map.log",
     conda:

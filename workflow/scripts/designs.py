@@ -62,13 +62,15 @@ def _scene(cond_dir):
     return float(fluid["inlet_velocity"]), float(fluid["density"])
 
 
-def gather(conditions, study_dir, robust_csv, out_csv, out_png):
+def gather(designs, robust_csv, out_csv, out_png):
+    """``designs``: each condition's designs.json, in its own folder (beside scene.json)."""
     table, conds = [], []
-    for c in conditions:
-        d = json.loads((study_dir / c / "designs.json").read_text())
+    for path in map(Path, designs):
+        c = path.parent.name
+        d = json.loads(path.read_text())
         if not d["designs"]:
             continue
-        v, rho = _scene(study_dir / c)
+        v, rho = _scene(path.parent)
         conds.append(
             {"condition": c, "v": v, "rho": rho, "f": 1.0 / d["period_s"], "rows": d["designs"]}
         )
@@ -175,7 +177,6 @@ def design_map(conds, robust, path):
 if __name__ == "__main__":
     sm = snakemake  # noqa: F821 (the snakemake object)
     if "design_map" in sm.output.keys():
-        gather(list(sm.params.conditions), Path(sm.params.study_dir), sm.input.robust,
-               sm.output.table, sm.output.design_map)  # fmt: skip
+        gather(list(sm.input.designs), sm.input.robust, sm.output.table, sm.output.design_map)
     else:
         one_condition(sm.input.record, list(sm.input.choices), sm.output.designs)
