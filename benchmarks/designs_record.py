@@ -40,14 +40,18 @@ def condition_row(name: str, d: dict) -> dict | None:
         "voltage_optimum_power_percent": vo["of_power_optimum_percent"],
     }  # fmt: skip
     if tip:
-        out.update(acc_tip_power_percent=tip["of_power_optimum_percent"],
-                   acc_tip_own_load_percent=100 * tip["power_at_own_best_load_W"] / po["power_W"])  # fmt: skip
+        own = 100 * tip["power_at_own_best_load_W"] / po["power_W"]
+        out.update(
+            acc_tip_power_percent=tip["of_power_optimum_percent"], acc_tip_own_load_percent=own
+        )
     for n in (2, 3):
         for wiring in ("separate", "parallel", "series"):
             r = _pick(rows, "segmented", wiring, n)
             if r:
                 out[f"seg{n}_{wiring}_gain_percent"] = r["gain_over_single_percent"]
-                out[f"seg{n}_{wiring}_bound_gap_percent"] = 100 * (1 - r["power_W"] / r["upper_bound_W"])
+                out[f"seg{n}_{wiring}_bound_gap_percent"] = 100 * (
+                    1 - r["power_W"] / r["upper_bound_W"]
+                )
     for wiring in ("separate", "parallel", "series"):
         r = _pick(rows, "strain nodes", wiring)
         if r:

@@ -292,7 +292,9 @@ def designs_summary() -> str:
     tip_own = [r["acc_tip_own_load_percent"] for r in rows if "acc_tip_own_load_percent" in r]
     sep3 = [r["seg3_separate_gain_percent"] for r in rows]
     wired = [max(r["seg3_parallel_gain_percent"], r["seg3_series_gain_percent"]) for r in rows]
-    gaps = [min(r["seg3_parallel_bound_gap_percent"], r["seg3_series_bound_gap_percent"]) for r in rows]
+    gaps = [
+        min(r["seg3_parallel_bound_gap_percent"], r["seg3_series_bound_gap_percent"]) for r in rows
+    ]
     nodes = [r["strain_nodes_separate_percent"] for r in rows]
     lines = [
         f"- Measured on {n} conditions of the default study (commit {rec['commit']}), one-way, "
