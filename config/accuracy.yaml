@@ -29,7 +29,9 @@ accuracy_levels:
            fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2}
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
-  finer: {fluid.mesh: finer, fluid.dt: 7.0e-5, coupling.tolerance: 5.0e-5}
+  # finer's step is a whole fraction of the 0.01 s write interval on both branches (150
+  # and, scaled by 1.5625, 96 steps): a step that is not writes no restart point
+  finer: {fluid.mesh: finer, fluid.dt: 6.666666666666667e-5, coupling.tolerance: 5.0e-5}
   finest: {fluid.mesh: finest, fluid.dt: 5.0e-5, coupling.tolerance: 5.0e-5}
 conditions:
   # fast branch: the mesh levels from rest, each level's step halved and doubled

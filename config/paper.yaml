@@ -8,7 +8,7 @@ set: {circuit.coupling: two_way, circuit.resistance: 5.0e4}
 accuracy: coarse
 accuracy_levels:
   coarse: {fluid.mesh: coarse, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
-  medium: {fluid.mesh: medium, fluid.dt: 1.4e-4, coupling.tolerance: 1.0e-4}
+  medium: {fluid.mesh: medium, fluid.dt: 1.25e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
 conditions:
   v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5}

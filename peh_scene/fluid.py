@@ -8,6 +8,8 @@ The default domain (``geometry: channel``) is our choice, the paper gives none: 
 
 from __future__ import annotations
 
+import math
+
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -164,5 +166,17 @@ class Fluid(_Section):
         if self.geometry != "existing" and self.case is not None:
             raise ValueError(
                 f"case is only used with geometry 'existing' (got geometry '{self.geometry}')"
+            )
+        steps = self.write_interval / self.dt
+        if self.max_courant is None and abs(steps - round(steps)) > 1e-6 * steps:
+            # a fixed step writes the fluid at the first step past each interval (1.00001
+            # for 7e-5 from 0.99), where the beam's checkpoint is not: no restart point
+            n = math.ceil(steps)  # the suggestions step no longer than asked
+            raise ValueError(
+                f"dt: {self.dt:g} s is not a whole fraction of write_interval "
+                f"{self.write_interval:g} s ({steps:.4g} steps), so the fluid's write times "
+                f"miss the beam's checkpoints and the run could not be resumed; use "
+                f"write_interval / n, e.g. {self.write_interval / n:.6g} s (n = {n}) or "
+                f"{self.write_interval / (n + 1):.6g} s (n = {n + 1})"
             )
         return self

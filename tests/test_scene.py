@@ -41,6 +41,8 @@ def test_defaults_are_the_papers_flag():
             {"fluid": {"geometry": "turek_hron", "flag_thickness": 0.01}, "time": {"end": 1.0}},
             "flag_thickness is only used with geometry 'channel'",
         ),
+        # a fixed step that does not divide the write interval: no restart point is written
+        ({"fluid": {"dt": 7.0e-5}, "time": {"end": 1.0}}, "e.g. 6.99301e-05 s (n = 143)"),
     ],
 )
 def test_bad_scene_names_the_field(data, field):
