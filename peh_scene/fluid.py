@@ -9,7 +9,6 @@ The default domain (``geometry: channel``) is our choice, the paper gives none: 
 from __future__ import annotations
 
 import math
-
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
