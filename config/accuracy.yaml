@@ -36,7 +36,10 @@ accuracy_levels:
 conditions:
   # fast branch: the mesh levels from rest, each level's step halved and doubled
   f_coarse: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
-  f_coarse_dt2: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 8.0e-4}
+  # (a write interval the doubled step divides; measured with 0.01 s, which only moves
+  # the output times)
+  f_coarse_dt2: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 8.0e-4,
+                 fluid.write_interval: 8.0e-3}
   f_coarse_dth: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 2.0e-4}
   f_medium: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
   f_medium_dt2: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.dt: 4.0e-4}
