@@ -321,7 +321,30 @@ def designs_summary() -> str:
     return "\n".join(lines)
 
 
+def cost_estimate() -> str:
+    """The paper study's and the default study's estimates (benchmarks/estimate_cost.py)."""
+    lines = []
+    for name, label in (("estimate_paper_1x2.json", "the paper study (config/paper.yaml)"),
+                        ("estimate_paper_4x32.json", "the paper study (config/paper.yaml)"),
+                        ("estimate_flag_1x2.json", "the default study")):  # fmt: skip
+        e = _load(name)
+        lines.append(
+            f"- {label}, {sum(n for r, n in e['jobs'].items() if r != 'all')} jobs: "
+            f"{e['core_hours']:.1f} core-hours, critical path {e['critical_path_h']:.2f} h, "
+            f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores."
+        )
+    flag = _load("study_flag_wall.json")
+    lines.append(
+        f"- measured, the default study on 2 cores: {flag['wall_s'] / 3600:.2f} h wall, "
+        f"{flag['job_core_minutes'] / 60:.2f} core-hours of jobs (commit {flag['commit']}, "
+        "before the design rules; the estimate takes its rule costs from that same run, so "
+        "this checks the schedule, not the costs)."
+    )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "cost_estimate": cost_estimate,
     "designs_summary": designs_summary,
     "static_motion": static_motion,
     "accuracy_linear": accuracy_linear,

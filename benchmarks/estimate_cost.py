@@ -1,0 +1,171 @@
+"""What a study will cost before it runs: core-hours, the critical path, and the wall time
+on K nodes of C cores, from the study's job graph and the measured cost of each rule.
+
+    python benchmarks/estimate_cost.py --configfile config/paper.yaml --nodes 4 --cores 32
+
+The job graph is Snakemake's own (``--d3dag`` of a dry run in an empty folder: every job
+the study needs). Each job's cost comes from a record, never a guess written here:
+
+- ``fsi`` and ``warm_range``: the median job of the default study
+  (``benchmarks/measured/rule_resources.json``, coarse level, 4e-4 s), scaled to the
+  study's level by the accuracy study's core-seconds per simulated period
+  (``accuracy_runs.json``: each level's run from rest at its own step) and by that
+  step over the study's step;
+- ``acc_rank``, ``designs``, ``robust``: their measured times (the same record, or the
+  figures below with their source);
+- every other rule (scene checks, figures, tables, the report): seconds; the estimate
+  counts them at ``--small`` seconds each and says how many there are.
+
+The wall time is a list schedule of the graph on ``K * C`` one-core slots, longest
+remaining path first (``two_way_ranges`` and ``gather`` wait for their inputs as in the
+real run); it is bounded below by the critical path and by core-hours / slots.
+"""
+
+from __future__ import annotations
+
+import argparse
+import heapq
+import json
+import subprocess
+import sys
+import tempfile
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+MEASURED = ROOT / "benchmarks/measured"
+#: designs and robust, measured with /usr/bin/time on the default study's 12 records
+#: (1e4c4ed+, a 2-core machine shared with a 2-rank fluid run; see the SLURM profile)
+MEASURED_BY_HAND_S = {"designs": 26.0, "robust": 117.0}
+
+
+def job_graph(configfile: Path, extra: list[str]) -> tuple[dict[int, str], list[tuple[int, int]]]:
+    """Jobs (id -> rule) and edges (needed, needing) of the whole study."""
+    with tempfile.TemporaryDirectory() as tmp:
+        proc = subprocess.run(
+            [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--configfile",
+             str(configfile.resolve()), "--d3dag", *extra],
+            cwd=tmp, capture_output=True, text=True,
+        )  # fmt: skip
+    if proc.returncode != 0:
+        raise SystemExit(f"snakemake --d3dag failed:\n{proc.stderr[-2000:]}")
+    dag = json.loads(proc.stdout[proc.stdout.index("{") :])
+    jobs = {n["id"]: n["value"]["rule"] for n in dag["nodes"]}
+    return jobs, [(e["u"], e["v"]) for e in dag["edges"]]
+
+
+def level_factor(config: dict) -> tuple[float, str]:
+    """How much dearer a coupled job of the study's level is than the default study's."""
+    level = config["accuracy"]
+    dt = float(config["accuracy_levels"][level].get("fluid.dt", 4.0e-4))
+    runs = json.loads((MEASURED / "accuracy_runs.json").read_text())
+    rows = runs["rows"] if isinstance(runs, dict) else runs
+    cost = {r["condition"]: r.get("core_s_per_period") for r in rows}
+    acc_dt = {r["condition"]: r["dt_s"] for r in rows}
+    ref = f"f_{level}"
+    if cost.get(ref) is None or cost.get("f_coarse") is None:
+        raise SystemExit(f"accuracy_runs.json has no core-s per period of level '{level}' ({ref})")
+    factor = cost[ref] / cost["f_coarse"] * acc_dt[ref] / dt
+    how = (f"level {level}: {cost[ref]:.0f} against {cost['f_coarse']:.0f} core-s a period "
+           f"(accuracy study, {ref} at {acc_dt[ref]:g} s), at {dt:g} s: x{factor:.2f}")  # fmt: skip
+    return factor, how
+
+
+def job_costs(jobs: dict[int, str], factor: float, small: float) -> tuple[dict[int, float], dict]:
+    rec = json.loads((MEASURED / "rule_resources.json").read_text())
+    median = {r["rule"]: r["runtime_median_s"] for r in rec["rows"]}
+    per_rule = {}
+    for rule in set(jobs.values()):
+        if rule in ("fsi", "warm_range"):
+            per_rule[rule] = median[rule] * factor
+        elif rule in median:
+            per_rule[rule] = median[rule]
+        elif rule in MEASURED_BY_HAND_S:
+            per_rule[rule] = MEASURED_BY_HAND_S[rule]
+        elif rule == "all":
+            per_rule[rule] = 0.0
+        else:
+            per_rule[rule] = small
+    return {j: per_rule[r] for j, r in jobs.items()}, per_rule
+
+
+def schedule(costs: dict[int, float], edges, slots: int) -> tuple[float, float]:
+    """(critical path, list-schedule makespan) in seconds."""
+    needs, needed_by = defaultdict(set), defaultdict(set)
+    for u, v in edges:
+        needs[v].add(u)
+        needed_by[u].add(v)
+    order, indeg = [], {j: len(needs[j]) for j in costs}
+    ready = [j for j, n in indeg.items() if n == 0]
+    while ready:  # topological order
+        j = ready.pop()
+        order.append(j)
+        for k in needed_by[j]:
+            indeg[k] -= 1
+            if indeg[k] == 0:
+                ready.append(k)
+    tail = {}  # longest path from a job to the end, itself included
+    for j in reversed(order):
+        tail[j] = costs[j] + max((tail[k] for k in needed_by[j]), default=0.0)
+    critical = max(tail.values())
+    waiting = {j: len(needs[j]) for j in costs}
+    queue = [(-tail[j], j) for j in costs if waiting[j] == 0]
+    heapq.heapify(queue)
+    running, now, free = [], 0.0, slots
+    while queue or running:
+        while queue and free > 0:
+            _, j = heapq.heappop(queue)
+            heapq.heappush(running, (now + costs[j], j))
+            free -= 1
+        now, j = heapq.heappop(running)
+        free += 1
+        for k in needed_by[j]:
+            waiting[k] -= 1
+            if waiting[k] == 0:
+                heapq.heappush(queue, (-tail[k], k))
+    return critical, now
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--configfile", type=Path, default=ROOT / "config/config.yaml")
+    ap.add_argument("--nodes", type=int, default=1, help="K nodes")
+    ap.add_argument("--cores", type=int, default=2, help="C cores a node (one a job)")
+    ap.add_argument("--small", type=float, default=5.0,
+                    help="seconds counted for each job of an unmeasured small rule")  # fmt: skip
+    ap.add_argument("--out", type=Path, help="also write the estimate as JSON here")
+    args = ap.parse_args(argv)
+    if args.nodes < 1 or args.cores < 1:
+        ap.error("--nodes and --cores: at least 1")
+    config = yaml.safe_load(args.configfile.read_text())
+    jobs, edges = job_graph(args.configfile, [])
+    factor, how = level_factor(config)
+    costs, per_rule = job_costs(jobs, factor, args.small)
+    slots = args.nodes * args.cores
+    critical, makespan = schedule(costs, edges, slots)
+    counts = Counter(jobs.values())
+    total = sum(costs.values())
+    print(f"{args.configfile}: {len(jobs) - counts.get('all', 0)} jobs; {how}")
+    for rule, n in sorted(counts.items(), key=lambda kv: -kv[1] * per_rule[kv[0]]):
+        if rule != "all":
+            hours = n * per_rule[rule] / 3600
+            print(f"  {rule:15s} {n:4d} jobs x {per_rule[rule]:8.1f} s = {hours:8.2f} core-h")
+    print(f"core-hours: {total / 3600:.1f}")
+    print(f"critical path: {critical / 3600:.2f} h")
+    print(f"wall on {args.nodes} node(s) of {args.cores} cores: {makespan / 3600:.2f} h "
+          f"(bounds: critical path {critical / 3600:.2f} h, core-hours / slots "
+          f"{total / 3600 / slots:.2f} h)")  # fmt: skip
+    if args.out:
+        args.out.write_text(json.dumps({
+            "configfile": str(args.configfile), "nodes": args.nodes, "cores": args.cores,
+            "level_factor": factor, "level": how, "jobs": dict(counts),
+            "seconds_per_job": per_rule, "core_hours": total / 3600,
+            "critical_path_h": critical / 3600, "wall_h": makespan / 3600,
+        }, indent=1) + "\n")  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
