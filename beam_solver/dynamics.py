@@ -13,7 +13,10 @@ so the pair (d, lambda) is one second-order system with a skew (gyroscopic)
 coupling in the damping matrix. It is integrated by the same generalized-alpha
 scheme at the same second order; its energy balance is exact:
 d/dt (kinetic + elastic + C_p phi^2 / 2) = g . d' - phi^2 / R. In one-way mode the
-moment term is dropped (the beam does not feel the circuit).
+moment term is dropped (the beam does not feel the circuit). A segmented electrode
+(``circuit.segments``, each segment on its own load) adds one such circuit a segment,
+each with its moment theta_n phi_n on its own ends; Newton's bordered solve then has
+one border a circuit.
 
 ``DynamicBeam`` keeps a committed state and computes trial steps from it, so a
 coupling driver can solve the same step many times with new loads (one call per
@@ -61,16 +64,27 @@ class BeamState:
     phi: float = 0.0  # voltage, V
     dphi: float = 0.0  # dphi/dt, V/s
     step: int = 0
+    #: (lam, phi, dphi) of each further segment's circuit, (segments - 1, 3)
+    extra: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     def arrays(self) -> dict[str, np.ndarray]:
         """Plain arrays for saving with numpy (``np.savez``)."""
         scal = np.array([self.t, self.lam, self.phi, self.dphi, float(self.step)])
-        return {"d": self.d, "v": self.v, "a": self.a, "f": self.f, "g": self.g, "scalars": scal}
+        out = {"d": self.d, "v": self.v, "a": self.a, "f": self.f, "g": self.g, "scalars": scal}
+        if self.extra.size:
+            out["extra"] = self.extra
+        return out
 
     @classmethod
     def from_arrays(cls, arr) -> BeamState:
         t, lam, phi, dphi, step = (float(x) for x in arr["scalars"])
-        return cls(t, *(np.array(arr[k]) for k in "dvafg"), lam, phi, dphi, int(step))
+        extra = np.array(arr["extra"]) if "extra" in arr else np.zeros((0, 3))
+        return cls(t, *(np.array(arr[k]) for k in "dvafg"), lam, phi, dphi, int(step), extra)
+
+    def circuits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(lam, phi, dphi) of every circuit, the first electrode's first: (k,) each."""
+        return (np.r_[self.lam, self.extra[:, 0]], np.r_[self.phi, self.extra[:, 1]],
+                np.r_[self.dphi, self.extra[:, 2]])  # fmt: skip
 
 
 @dataclass
@@ -96,14 +110,15 @@ class DynamicBeam:
         self.stats = StepStats()
         self.state: BeamState | None = None
         self._trial: BeamState | None = None
-        el = model.electrode
-        self._circuit = el is not None
-        if el is not None:
-            self._b = el.b
-            self._theta = el.theta
-            self._Cp = el.C_p
-            self._G = 1.0 / el.R  # conductance
-            self._tw = 1.0 if el.two_way else 0.0
+        els = model.electrodes
+        self._circuit = bool(els)
+        if els:
+            # one row a circuit: delta psi = B d, theta (polarity included), C_p, 1 / R
+            self._B = np.array([el.b for el in els])
+            self._theta = np.array([el.theta for el in els])
+            self._Cp = np.array([el.C_p for el in els])
+            self._G = np.array([1.0 / el.R for el in els])
+            self._tw = 1.0 if els[0].two_way else 0.0
 
     # ------------------------------------------------------------ life cycle
     def start(
@@ -129,8 +144,10 @@ class DynamicBeam:
         v0 = np.array(v0, dtype=float)
         d0[:3] = 0.0
         v0[:3] = 0.0
+        k = len(self.model.electrodes)
+        phis0 = np.r_[float(phi0), np.zeros(max(k - 1, 0))]  # further segments start uncharged
         if self._circuit:
-            gained = self._tw * self._theta * phi0 * self._b
+            gained = self._tw * (self._theta * phis0) @ self._B
         elif phi0 != 0.0:
             raise ValueError("phi0: a beam without a circuit has no voltage")
         else:
@@ -140,16 +157,18 @@ class DynamicBeam:
             d0 = self._balance(d0, change)
         f0, _ = m.internal(d0, with_tangent=False)
         rhs = g0 - f0 - m.C @ v0 + gained
-        dphi0 = 0.0
+        dphis0 = np.zeros(max(k, 1))
         if self._circuit:
             # C_p phi' = -phi/R - theta b.v
-            dphi0 = (-self._G * phi0 - self._theta * float(self._b @ v0)) / self._Cp
+            dphis0 = (-self._G * phis0 - self._theta * (self._B @ v0)) / self._Cp
         a0 = np.zeros_like(d0)
         ab = m.M_banded[:, 3:]
         a0[3:] = solve_banded(ab, rhs[3:])
+        extra = np.column_stack([np.zeros(k - 1), phis0[1:], dphis0[1:]]) if k > 1 else None
         self.state = BeamState(
-            t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, float(phi0), dphi0, 0
-        )
+            t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, float(phi0), float(dphis0[0]),
+            0, *(() if extra is None else (extra,)),
+        )  # fmt: skip
         return self.state
 
     def _balance(self, d0: np.ndarray, change: np.ndarray) -> np.ndarray:
@@ -272,7 +291,7 @@ class DynamicBeam:
                 state = self._cut(state, 0.5 * dt, g, cuts - 1)
         return BeamState(
             state.t, state.d, state.v, state.a, state.f, state.g, state.lam, state.phi,
-            state.dphi, s0.step + 1,
+            state.dphi, s0.step + 1, state.extra,
         )  # fmt: skip
 
     def _newton(
@@ -289,7 +308,9 @@ class DynamicBeam:
         # throw an extrapolated start far from the solution.
         d1 = np.array(s0.d if guess is None else guess, dtype=float)
         d1[:3] = 0.0
-        lam1 = s0.lam
+        if self._circuit:
+            lam0, phi0, dphi0 = s0.circuits()
+            lam1 = lam0.copy()
         free = slice(3, None)
         for it in range(1, self.max_iterations + 1):
             tic = _time.perf_counter()
@@ -305,30 +326,34 @@ class DynamicBeam:
             if m.has_damping:
                 A = A + cc * m.C_banded
             A = A[:, 3:]
-            if self._circuit:
-                phi1, dphi1 = sch.kinematics(dt, s0.lam, s0.phi, s0.dphi, lam1)
-                phi_af = (1.0 - af) * phi1 + af * s0.phi
-                r_mech = r_mech - self._tw * self._theta * phi_af * self._b
-                charge_rate = self._Cp * ((1.0 - am) * dphi1 + am * s0.dphi)
-                coupling = self._theta * float(self._b @ v_af)
+            if self._circuit:  # one entry a circuit
+                phi1, dphi1 = sch.kinematics(dt, lam0, phi0, dphi0, lam1)
+                phi_af = (1.0 - af) * phi1 + af * phi0
+                r_mech = r_mech - self._tw * (self._theta * phi_af) @ self._B
+                charge_rate = self._Cp * ((1.0 - am) * dphi1 + am * dphi0)
+                coupling = self._theta * (self._B @ v_af)
                 r_circ = charge_rate + self._G * phi_af + coupling
-                ref_circ = max(abs(charge_rate), abs(self._G * phi_af), abs(coupling), 1e-30)
+                ref_circ = np.maximum.reduce(
+                    [np.abs(charge_rate), np.abs(self._G * phi_af), np.abs(coupling),
+                     np.full_like(coupling, 1e-30)]
+                )  # fmt: skip
             toc = _time.perf_counter()
             self.stats.seconds_assembly += toc - tic
             res = _norm(r_mech[free]) / ref
             if self._circuit:
-                res = max(res, abs(r_circ) / ref_circ)
+                res = max(res, float(np.max(np.abs(r_circ) / ref_circ)))
             if res <= self.tolerance:
                 it -= 1
                 break
             if self._circuit:
-                p = -self._tw * cc * self._theta * self._b[free]
-                q = cc * self._theta * self._b[free]
-                s = cm * self._Cp + cc * self._G
-                rhs = np.stack([-r_mech[free], p], axis=1)
-                y = solve_banded(A, rhs)
-                dlam = (-r_circ - q @ y[:, 0]) / (s - q @ y[:, 1])
-                dd = y[:, 0] - dlam * y[:, 1]
+                # bordered system, one border a circuit: [A P; Q S] [dd; dlam] = -[r; r_c]
+                TB = self._theta[:, None] * self._B[:, free]  # (k, n_free)
+                P = -self._tw * cc * TB.T
+                Q = cc * TB
+                y = solve_banded(A, np.column_stack([-r_mech[free], P]))
+                S = np.diag(cm * self._Cp + cc * self._G) - Q @ y[:, 1:]
+                dlam = np.linalg.solve(S, -r_circ - Q @ y[:, 0])
+                dd = y[:, 0] - y[:, 1:] @ dlam
                 lam1 = lam1 + dlam
             else:
                 dd = solve_banded(A, -r_mech[free])
@@ -357,10 +382,14 @@ class DynamicBeam:
             )
         self.stats.last_iterations = it
         self.stats.last_residual = res
-        phi1 = dphi1 = 0.0
-        if self._circuit:
-            phi1, dphi1 = sch.kinematics(dt, s0.lam, s0.phi, s0.dphi, lam1)
-        return BeamState(s0.t + dt, d1, v1, a1, f1, g1, lam1, phi1, dphi1, s0.step + 1)
+        if not self._circuit:
+            return BeamState(s0.t + dt, d1, v1, a1, f1, g1, 0.0, 0.0, 0.0, s0.step + 1)
+        phi1, dphi1 = sch.kinematics(dt, lam0, phi0, dphi0, lam1)
+        extra = np.column_stack([lam1[1:], phi1[1:], dphi1[1:]])
+        return BeamState(
+            s0.t + dt, d1, v1, a1, f1, g1, float(lam1[0]), float(phi1[0]), float(dphi1[0]),
+            s0.step + 1, extra,
+        )  # fmt: skip
 
     # ----------------------------------------------------------- diagnostics
     def energy(self, state: BeamState | None = None) -> dict[str, float]:
@@ -368,7 +397,7 @@ class DynamicBeam:
         s = state or self._require_state()
         kinetic = 0.5 * float(s.v @ (self.model.M @ s.v))
         elastic = self.model.strain_energy(s.d)
-        electric = 0.5 * self._Cp * s.phi**2 if self._circuit else 0.0
+        electric = 0.5 * float(self._Cp @ s.circuits()[1] ** 2) if self._circuit else 0.0
         return {"kinetic": kinetic, "elastic": elastic, "electric": electric}
 
 

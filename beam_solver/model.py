@@ -72,7 +72,9 @@ class BeamModel:
         self.C_banded = damp.alpha * self.M_banded + damp.beta * self.K0_banded
         # base excitation load -M r a_b, r the rigid transverse translation
         self.M_transverse = self.translation_load(self.normal)
-        self.electrode = self._electrode()
+        self.electrodes = self._electrodes()
+        #: the first electrode (the scene's circuit.electrode); None without a circuit
+        self.electrode = self.electrodes[0] if self.electrodes else None
 
     def translation_load(self, a: tuple[float, float]) -> np.ndarray:
         """M r (n_dofs,) for the rigid translation r of every node by (x, z) ``a``: the
@@ -91,22 +93,26 @@ class BeamModel:
             me[:, k::3, k::3] = block
         return me
 
-    def _electrode(self) -> Electrode | None:
+    def _electrodes(self) -> list[Electrode]:
+        """The circuit's electrodes: its first (electrode, resistance), then its segments,
+        each on its own load; a segment's polarity turns the sign of its theta."""
         circuit = self.scene.circuit
         if circuit is None:
-            return None
+            return []
         origin = self.scene.beam.axial_origin
-        s1, s2 = (min(max(x - origin, 0.0), self.length) for x in circuit.electrode)
-        b = self.rotation_sampler(np.array([s2])) - self.rotation_sampler(np.array([s1]))
-        return Electrode(
-            s1=s1,
-            s2=s2,
-            b=np.asarray(b.todense()).ravel(),
-            theta=self.section.theta,
-            C_p=self.section.capacitance_per_length * (s2 - s1),
-            R=circuit.resistance,
-            two_way=circuit.coupling == "two_way",
-        )
+        two_way = circuit.coupling == "two_way"
+        ends = [(circuit.electrode, circuit.resistance, 1)]
+        ends += [(seg.electrode, seg.resistance, seg.polarity) for seg in circuit.segments]
+        out = []
+        for (x1, x2), R, polarity in ends:
+            s1, s2 = (min(max(x - origin, 0.0), self.length) for x in (x1, x2))
+            b = self.rotation_sampler(np.array([s2])) - self.rotation_sampler(np.array([s1]))
+            out.append(Electrode(
+                s1=s1, s2=s2, b=np.asarray(b.todense()).ravel(),
+                theta=polarity * self.section.theta,
+                C_p=self.section.capacitance_per_length * (s2 - s1), R=R, two_way=two_way,
+            ))  # fmt: skip
+        return out
 
     # --------------------------------------------------------------- operators
     def internal(self, d: np.ndarray, with_tangent: bool = True):

@@ -27,6 +27,8 @@ class BeamResult:
     voltage: np.ndarray | None  # (nt,) V
     summary: dict = field(default_factory=dict)
     scene: Scene | None = None
+    #: (nt, k) every electrode's voltage, the first first, for a segmented design
+    segment_voltages: np.ndarray | None = None
 
     def arrays(self) -> dict[str, np.ndarray]:
         out = {"t": self.t, "s": self.s, "axial": self.axial, "x": self.x, "z": self.z}
@@ -40,6 +42,16 @@ class BeamResult:
             out["voltage"] = self.voltage
             out["resistance"] = np.array(sc.circuit.resistance)
             out["electrode"] = np.array(sc.circuit.electrode)
+        if self.segment_voltages is not None:
+            segs = sc.circuit.segments
+            out["segment_voltages"] = self.segment_voltages
+            out["segment_electrodes"] = np.array(
+                [sc.circuit.electrode] + [g.electrode for g in segs]
+            )
+            out["segment_resistances"] = np.array(
+                [sc.circuit.resistance] + [g.resistance for g in segs]
+            )
+            out["segment_polarities"] = np.array([1] + [g.polarity for g in segs])
         return out
 
 
@@ -52,28 +64,38 @@ class Recorder:
         self.d = np.empty((capacity, model.n_dofs))
         self.t = np.empty(capacity)
         self.phi = np.empty(capacity)
+        #: the further segments' voltages (a segmented design), (capacity, k - 1)
+        self.extra = np.empty((capacity, max(len(model.electrodes) - 1, 0)))
         self.n = 0
 
-    def add(self, t: float, d: np.ndarray, phi: float) -> None:
+    def add(self, t: float, d: np.ndarray, phi: float, extra_phi=()) -> None:
         if self.n == self.t.size:  # grow geometrically: runs of unknown length (coupled)
             self.d = np.concatenate([self.d, np.empty_like(self.d)])
             self.t = np.concatenate([self.t, np.empty_like(self.t)])
             self.phi = np.concatenate([self.phi, np.empty_like(self.phi)])
+            self.extra = np.concatenate([self.extra, np.empty_like(self.extra)])
         self.t[self.n] = t
         self.d[self.n] = d
         self.phi[self.n] = phi
+        self.extra[self.n] = extra_phi
         self.n += 1
 
     def state(self) -> dict[str, np.ndarray]:
         """The recorded history so far (for checkpoints)."""
         n = self.n
-        return {"t": self.t[:n].copy(), "d": self.d[:n].copy(), "phi": self.phi[:n].copy()}
+        out = {"t": self.t[:n].copy(), "d": self.d[:n].copy(), "phi": self.phi[:n].copy()}
+        if self.extra.shape[1]:
+            out["extra"] = self.extra[:n].copy()
+        return out
 
     def restore(self, state) -> None:
         n = int(state["t"].size)
         self.t = np.concatenate([state["t"], np.empty(max(n, 16))])
         self.d = np.concatenate([state["d"], np.empty((max(n, 16), self.model.n_dofs))])
         self.phi = np.concatenate([state["phi"], np.empty(max(n, 16))])
+        k = self.extra.shape[1]
+        extra = np.asarray(state["extra"]) if "extra" in state else np.zeros((n, k))
+        self.extra = np.concatenate([extra.reshape(n, k), np.empty((max(n, 16), k))])
         self.n = n
 
     def short_wave_rotation(self) -> dict[str, float]:
@@ -106,4 +128,9 @@ class Recorder:
         psi = (spsi @ d.T).T
         axial = scene.beam.axial_origin + self.s
         volt = self.phi[: self.n].copy() if with_voltage else None
-        return BeamResult(self.t[: self.n].copy(), self.s, axial, x, z, psi, volt, summary, scene)
+        segs = None
+        if with_voltage and self.extra.shape[1]:
+            segs = np.column_stack([volt, self.extra[: self.n]])
+        return BeamResult(
+            self.t[: self.n].copy(), self.s, axial, x, z, psi, volt, summary, scene, segs
+        )

@@ -66,14 +66,14 @@ def run_dynamic(scene: Scene, progress: bool = True) -> BeamResult:
     state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
     every = scene.output.every
     rec = Recorder(model, scene.output.stations, n_steps // every + 1)
-    rec.add(state.t, state.d, state.phi)
+    rec.add(state.t, state.d, state.phi, state.extra[:, 1])
     tic = time.perf_counter()
     with _progress(n_steps, "dynamic", progress) as bar:
         for k in range(1, n_steps + 1):
             t1 = k * tm.dt
             state = beam.advance(t1 - state.t, loads(t1))
             if k % every == 0:
-                rec.add(state.t, state.d, state.phi)
+                rec.add(state.t, state.d, state.phi, state.extra[:, 1])
             bar.update(1)
     wall = time.perf_counter() - tic
     st = beam.stats

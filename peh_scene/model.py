@@ -31,6 +31,7 @@ __all__ = [
     "Layers",
     "Damping",
     "Circuit",
+    "Segment",
     "Loads",
     "BaseAcceleration",
     "Pulse",
@@ -113,6 +114,25 @@ class Beam(Section):
         return self.clamp[0] * ax + self.clamp[1] * az
 
 
+class Segment(Section):
+    """A further electrode on its own load (a segmented design, each segment wired alone)."""
+
+    electrode: tuple[float, float] = Field(description="axial coordinates (x1, x2), m")
+    resistance: PositiveFloat = Field(description="its own load resistance, Ohm")
+    polarity: Literal[1, -1] = Field(
+        default=1,
+        description="which face is the positive terminal: -1 reverses the segment's "
+        "voltage (the bimorph's charge changes sign where its strain does)",
+    )
+
+    @field_validator("electrode")
+    @classmethod
+    def _ordered(cls, electrode: tuple[float, float]) -> tuple[float, float]:
+        if not electrode[0] < electrode[1]:
+            raise ValueError("ends must satisfy x1 < x2")
+        return electrode
+
+
 class Circuit(Section):
     electrode: tuple[float, float] = Field(
         default=(0.12, 0.7), description="axial coordinates (x1, x2) of the electrode ends, m"
@@ -121,6 +141,12 @@ class Circuit(Section):
     coupling: Literal["two_way", "one_way"] = Field(
         default="two_way",
         description="two_way: the piezoelectric moment acts on the beam; one_way: it does not",
+    )
+    segments: list[Segment] = Field(
+        default_factory=list,
+        description="further electrodes, each on its own load, beside the first (electrode, "
+        "resistance): a segmented design; the record's voltage is the first electrode's, "
+        "segment_voltages holds every one's",
     )
 
     @field_validator("electrode")
@@ -304,6 +330,17 @@ class Scene(Section):
                 problems.append(
                     f"circuit.electrode: [{x1}, {x2}] lies outside the beam [{s0:g}, {s1:g}]"
                 )
+            ends = [(x1, x2, "circuit.electrode")]
+            for k, seg in enumerate(self.circuit.segments):
+                a1, a2 = seg.electrode
+                name = f"circuit.segments.{k}.electrode"
+                if a1 < s0 - tol or a2 > s1 + tol:
+                    problems.append(f"{name}: [{a1}, {a2}] lies outside the beam [{s0:g}, {s1:g}]")
+                ends.append((a1, a2, name))
+            ends.sort()
+            for (_, b2, n1), (c1, _, n2) in zip(ends, ends[1:], strict=False):
+                if c1 < b2 - tol:  # one face cannot feed two circuits
+                    problems.append(f"{n2}: overlaps {n1} (electrodes must not overlap)")
         loads = self.loads
         if self.time is None:
             if loads is not None and (loads.base_acceleration or loads.pulse):

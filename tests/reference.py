@@ -72,6 +72,27 @@ def erturk_inman_voltage(omega, R, L, m, EI, theta, Cp, zeta, n_modes=10, x1=0.0
     return num / den
 
 
+def erturk_inman_voltages(omega, Rs, L, m, EI, thetas, Cps, zeta, ends, n_modes=10):
+    """Complex voltages per unit base acceleration of a bimorph with several electrodes,
+    each on its own load: the closed form above with one circuit an electrode,
+
+    eta_r'' + 2 zeta_r w_r eta_r' + w_r^2 eta_r - sum_n chi_rn v_n = -sigma_r a,
+    C_n v_n' + v_n / R_n + sum_r chi_rn eta_r' = 0, chi_rn = theta_n (phi_r'(x2_n) - phi_r'(x1_n)),
+
+    solved in the frequency domain: eta_r = (sum_n chi_rn V_n - sigma_r A) / D_r gives one
+    linear system for the V_n (k x k; for k = 1 it is erturk_inman_voltage). ``thetas``
+    carry each electrode's polarity; ``ends`` is [(x1, x2), ...].
+    """
+    lam, _, dphi, sigma = cantilever_modes(L, m, n_modes)
+    wr = lam**2 * np.sqrt(EI / (m * L**4))
+    chi = np.array([th * (dphi(np.array([b]))[0] - dphi(np.array([a]))[0])
+                    for th, (a, b) in zip(thetas, ends, strict=True)])  # (k, modes)  # fmt: skip
+    D = wr**2 - omega**2 + 2j * zeta(wr) * wr * omega
+    Y = np.diag(1j * omega * np.asarray(Cps) + 1.0 / np.asarray(Rs))
+    Y = Y + 1j * omega * (chi / D) @ chi.T
+    return np.linalg.solve(Y, 1j * omega * (chi / D) @ sigma)
+
+
 #: Turek & Hron (2006) structure tests of the FSI flag (0.35 x 0.02 m on the cylinder,
 #: rho_s 1000 kg/m^3, nu 0.4, gravity 2 m/s^2 downwards), 2D St. Venant-Kirchhoff solid,
 #: finest level: displacement of point A (the tip centre), m. CSM1 and CSM2 static

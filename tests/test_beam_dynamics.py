@@ -158,7 +158,7 @@ def test_a_state_only_its_inertia_holds_takes_the_moment_with_that_inertia():
 
     model, s, beam = _flag_on_a_limit_cycle([0.49, 0.7], 6.25e-4, "flag_v12p1_lco_state.npz")
     phi0 = 67.6  # the one-way voltage of [0.49, 0.70] m there
-    change = beam._theta * phi0 * beam._b
+    change = model.electrode.theta * phi0 * model.electrode.b
     f0, _ = model.internal(s["d"], with_tangent=False)
     ref = np.linalg.norm((f0 + change)[3:])
     static = beam._newton_static(np.array(s["d"]), f0 + change, ref)  # without inertia

@@ -174,3 +174,46 @@ def test_a_warm_start_takes_the_limit_cycle_voltage_of_a_source_that_began_mid_c
     assert warm_voltage(model, warm) == pytest.approx(
         harmonic, rel=5e-3, abs=5e-3 * abs(harmonic) + 1e-9
     )
+
+
+def test_segments_on_their_own_loads_match_the_multi_electrode_closed_form(scene):
+    """Two electrodes of opposite polarity, each on its own load, two-way, near mode 1:
+    each one's steady voltage against the Erturk-Inman closed form with one circuit an
+    electrode (tests/reference.py), which couples the two through the beam's modes.
+    Within 2 %: the second electrode alone, by the single-electrode path that the
+    full-coverage test checks to 1 %, is 1.0 % off this closed form (60 elements or 200
+    steps a period do not move it), and 1.3-1.4 % with the first beside it. A wrong
+    polarity flips a voltage's sign; one-way coupling moves both by 46 %; each circuit
+    feeling only its own moment moves the second by 35 %."""
+    from reference import erturk_inman_voltages
+
+    freq, amp, alpha = 0.85, 1e-3, 1.0
+    T = 1.0 / freq
+    ends = [(0.12, 0.24), (0.41, 0.70)]  # axial: the clamp is at 0.12 m
+    Rs = [5e4, 2e4]
+    run = scene(
+        beam={"elements": 30, "damping": {"alpha": alpha}},
+        circuit={"electrode": list(ends[0]), "resistance": Rs[0],
+                 "segments": [{"electrode": list(ends[1]), "resistance": Rs[1], "polarity": -1}]},
+        loads={"base_acceleration": {"amplitude": amp, "frequency": freq}},
+        time={"dt": T / 100, "end": (np.ceil(20 / T) + 4) * T, "rho_inf": 0.9},
+        output={"stations": 3},
+    )  # fmt: skip
+    res = run_dynamic(run, progress=False)
+    assert res.segment_voltages.shape == (res.t.size, 2)
+    assert np.array_equal(res.segment_voltages[:, 0], res.voltage)
+    model = BeamModel(run)
+    s = model.section
+    x0 = run.beam.axial_origin
+    want = erturk_inman_voltages(
+        2 * np.pi * freq, Rs, model.length, s.rhoA, s.EI, [s.theta, -s.theta],
+        [el.C_p for el in model.electrodes], lambda w: alpha / (2 * w),
+        [(a - x0, b - x0) for a, b in ends],
+    )  # fmt: skip
+    for k in range(2):
+        got = _steady_phasor(res.t, res.segment_voltages[:, k], 2 * np.pi * freq, 4) / amp
+        assert abs(got - want[k]) <= 0.02 * abs(want[k]), (k, got, want[k])
+    # the record names every electrode, its load and polarity
+    arrays = res.arrays()
+    assert arrays["segment_polarities"].tolist() == [1, -1]
+    assert arrays["segment_resistances"].tolist() == Rs

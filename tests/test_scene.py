@@ -41,6 +41,15 @@ def test_defaults_are_the_papers_flag():
             {"fluid": {"geometry": "turek_hron", "flag_thickness": 0.01}, "time": {"end": 1.0}},
             "flag_thickness is only used with geometry 'channel'",
         ),
+        (
+            {"circuit": {"electrode": [0.3, 0.5],
+                         "segments": [{"electrode": [0.4, 0.6], "resistance": 100.0}]}},
+            "circuit.segments.0.electrode: overlaps circuit.electrode",
+        ),  # fmt: skip
+        (
+            {"circuit": {"segments": [{"electrode": [0.6, 0.8], "resistance": 100.0}]}},
+            "circuit.segments.0.electrode: [0.6, 0.8] lies outside the beam",
+        ),
         # a fixed step that does not divide the write interval: no restart point is written
         ({"fluid": {"dt": 7.0e-5}, "time": {"end": 1.0}}, "e.g. 6.99301e-05 s (n = 143)"),
     ],

@@ -132,13 +132,13 @@ class _BeamSide:
             )
             if warm.accelerator:  # none from another mesh level's lumped points
                 accelerator.restore(warm.accelerator, new_tolerance=True)
-            recorder.add(state.t, state.d, state.phi)
+            recorder.add(state.t, state.d, state.phi, state.extra[:, 1])
         elif checkpoint is None:
             d0 = np.zeros(model.n_dofs)
             if scene.initial is not None:
                 d0 = initial_displacement(model, scene.initial)
             state = beam.start(0.0, d0, np.zeros(model.n_dofs), loads(0.0))
-            recorder.add(state.t, state.d, state.phi)
+            recorder.add(state.t, state.d, state.phi, state.extra[:, 1])
         else:
             beam.restore(checkpoint.beam)
             accelerator.restore(checkpoint.accelerator)
@@ -295,7 +295,7 @@ def run_fsi(
 
     def on_commit(st):
         if st.step % every == 0:
-            recorder.add(st.t, st.d, st.phi)
+            recorder.add(st.t, st.d, st.phi, st.extra[:, 1])
         if writer.maybe_write(st, accelerator, recorder, driver) is not None:
             prune_checkpoints(out_dir, keep=2)
             if settle is not None:
