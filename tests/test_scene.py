@@ -42,8 +42,12 @@ def test_defaults_are_the_papers_flag():
             "flag_thickness is only used with geometry 'channel'",
         ),
         (
-            {"circuit": {"electrode": [0.3, 0.5],
-                         "segments": [{"electrode": [0.4, 0.6], "resistance": 100.0}]}},
+            {
+                "circuit": {
+                    "electrode": [0.3, 0.5],
+                    "segments": [{"electrode": [0.4, 0.6], "resistance": 100.0}],
+                }
+            },
             "circuit.segments.0.electrode: overlaps circuit.electrode",
         ),  # fmt: skip
         (
