@@ -58,7 +58,10 @@ def one_condition(record, choices, out):
 
 
 def _scene(cond_dir):
-    fluid = json.loads((cond_dir / "scene.json").read_text())["fluid"]
+    """(v, rho) of a coupled condition; (None, None) for a structure-only scene."""
+    fluid = json.loads((cond_dir / "scene.json").read_text()).get("fluid")
+    if fluid is None:
+        return None, None
     return float(fluid["inlet_velocity"]), float(fluid["density"])
 
 
@@ -117,6 +120,9 @@ def design_map(conds, robust, path):
         fig.savefig(path, dpi=110)
         plt.close(fig)
         return
+    flow = all(c["v"] is not None for c in conds)
+    if not flow:  # structure-only scenes: the conditions in turn, at their frequency
+        conds = [{**c, "v": float(n), "rho": c["f"]} for n, c in enumerate(conds)]
     fig, (a, b) = plt.subplots(1, 2, figsize=(13, 5.2), constrained_layout=True,
                                gridspec_kw={"width_ratios": [1, 1.35]})  # fmt: skip
     fast = [c["f"] > 20.0 for c in conds]  # the two flutter branches: 22-25 and 13-17 Hz
@@ -136,8 +142,8 @@ def design_map(conds, robust, path):
                    (c["v"], c["rho"]), fontsize=6.5, xytext=(6, 4),
                    textcoords="offset points")  # fmt: skip
     fig.colorbar(sc, ax=a, label="power at the power-optimal range and load (W)")
-    a.set_xlabel("inlet velocity v (m/s)")
-    a.set_ylabel("fluid density rho (kg/m^3)")
+    a.set_xlabel("inlet velocity v (m/s)" if flow else "condition (no flow: in turn)")
+    a.set_ylabel("fluid density rho (kg/m^3)" if flow else "limit-cycle frequency (Hz)")
     a.legend(fontsize=7, loc="lower left")
     a.set_title("power-optimal electrode and load over (v, rho)", fontsize=9)
     order = np.argsort([c["v"] for c in conds])
