@@ -28,9 +28,13 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="output path without extension")
     args = ap.parse_args(argv)
     with np.load(args.run / "beam.npz") as d:
-        t, V = d["t"], d["segment_voltages"]
-        ends, Rs, pol = d["segment_electrodes"], d["segment_resistances"], d["segment_polarities"]
-        tip = d["z"][:, -1]
+        t, tip = d["t"], d["z"][:, -1]
+        if "segment_voltages" in d:
+            V, ends = d["segment_voltages"], d["segment_electrodes"]
+            Rs, pol = d["segment_resistances"], d["segment_polarities"]
+        else:  # one electrode: the same comparison for a single range
+            V, ends = d["voltage"][:, None], d["electrode"][None, :]
+            Rs, pol = np.atleast_1d(d["resistance"]), np.array([1])
     T = lco_period(t, tip[None, :])
     m = steady_metrics(t, V.T, Rs, period=T)
     # period by period from the warm start: a design whose load damps the flutter out

@@ -343,7 +343,31 @@ def cost_estimate() -> str:
     return "\n".join(lines)
 
 
+def designs_two_way() -> str:
+    """Power designs run two-way at 15 m/s (benchmarks/confirm_segments.py)."""
+    lines = []
+    runs = (
+        ("popt_two_way_v15.json", "the power-optimal range on its load"),
+        ("segments_two_way_v15.json", "the 3 segments on their own loads"),
+    )
+    for name, label in runs:
+        rec = _load(name)
+        tot, hist = rec["total"], rec["history"]
+        first = sum(hist[0]["power_W"])
+        last = sum(hist[-1]["power_W"])
+        amp0, amp1 = hist[0]["tip_amplitude_m"], hist[-1]["tip_amplitude_m"]
+        lines.append(
+            f"- {label}: one-way {tot['one_way_W']:.1f} W; two-way, warm-started from the "
+            f"one-way limit cycle, {first:.1f} W over the first period and {last:.2f} W over "
+            f"the {len(hist)}th, the tip amplitude from {amp0:.3f} to {amp1:.3f} m, "
+            f"{tot['frequency_one_way_hz']:.1f} -> {tot['frequency_two_way_hz']:.1f} Hz "
+            f"({tot['outcome']})."
+        )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "designs_two_way": designs_two_way,
     "cost_estimate": cost_estimate,
     "designs_summary": designs_summary,
     "static_motion": static_motion,
