@@ -128,9 +128,17 @@ def _wired_value(Z: np.ndarray, L: np.ndarray, s: np.ndarray, wiring: str) -> np
     return np.abs(np.sum(s * Z / L, axis=-1)) ** 2 / np.sum(1.0 / L, axis=-1)
 
 
-def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
-    """Candidates for the best wired design of the single-harmonic objective, and the
-    factor that bounds the optimum: ``optimum <= best candidate / factor``.
+def _grid_factor(phases: int, ratio: float) -> float:
+    """The least share of the optimum that the nearest grid point's separated value holds."""
+    return float(np.cos(0.5 * np.pi / phases) ** 2 * (1.0 - (np.sqrt(ratio) - 1.0) ** 2))
+
+
+def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds, tail):
+    """Candidates for the best wired design, and a bound on the full objective.
+
+    Returns ``(candidates, bound)`` with ``optimum of the first harmonic plus the tail <=
+    bound``: ``tail (n, n)`` bounds segment by segment what the rest of the objective
+    (other harmonics, the periods' spread) adds to a design.
 
     ``|Z| = max over phi of Re(exp(-i phi) Z)`` and ``S^2 / A = max over mu of (2 mu S -
     mu^2 A)``. For fixed ``(phi, mu)`` the objective separates over segments (segment
@@ -138,8 +146,12 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
     parallel, that over ``L`` in series, polarity the sign of ``r_j - r_i``) and
     :func:`_dp` solves it exactly. At the grid point nearest the optimum's ``(phi*,
     mu*)`` the separated value is at least ``cos^2(dphi) (1 - (sqrt(ratio) - 1)^2)`` of
-    the optimum, and every candidate's true value is at least its separated value.
+    the optimum, and every candidate's true value is at least its separated value. So
+    for the optimum ``e``: ``H1(e) + T(e) <= (sum_n g(n) + f sum_n t(n)) / f`` at that
+    grid point, which the same dynamic programme bounds with ``g + f t`` (``f`` the
+    factor): the bound is the largest such value over the grid, over ``f``.
     """
+    f = _grid_factor(len(phases), ratio)
     L = x[None, :] - x[:, None]
     valid = L > 0
     mus = np.geomspace(
@@ -148,6 +160,7 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
         max(2, int(np.ceil(np.log(mu_bounds[1] / mu_bounds[0]) / np.log(ratio))) + 1),
     )
     found = set()
+    bound = -np.inf
     for phi in phases:
         r = (np.exp(-1j * phi) * Z).real
         dR = r[None, :] - r[:, None]
@@ -158,12 +171,13 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds):
             if wiring == "series":
                 G = G / np.where(valid, L, 1.0)
             G = np.where(valid, G, -np.inf)
-            for _, segs_b in _dp(G, N, gap):
-                for segs in segs_b:
-                    found.add(tuple((i, j, 1 if dR[i, j] >= 0 else -1) for i, j in segs))
-    dphi = 0.5 * np.pi / len(phases)
-    factor = np.cos(dphi) ** 2 * (1.0 - (np.sqrt(ratio) - 1.0) ** 2)
-    return sorted(found), float(factor), mus.size
+            for Gm, keep_bound in ((G, False), (G + f * tail[None], True)):
+                for values, segs_b in _dp(Gm, N, gap):
+                    if keep_bound:
+                        bound = max(bound, float(values.max()) / f)
+                    for segs in segs_b:
+                        found.add(tuple((i, j, 1 if dR[i, j] >= 0 else -1) for i, j in segs))
+    return sorted(found), max(bound, 0.0)
 
 
 def best_wired(
@@ -203,9 +217,17 @@ def best_wired(
     slope = float(np.max(np.abs(np.diff(Zbar)) / np.diff(x)))
     tv = float(np.sum(np.abs(np.diff(Zbar))))
     lo = V1 / tv if wiring == "parallel" else V1 / (N * slope)
-    cands, factor, nmu = _phase_search(
-        Zbar, x, int(N), gap, wiring, np.arange(phases) * np.pi / phases, ratio, (lo, slope)
+    # what the periods' spread and the higher harmonics can add, segment by segment
+    D = C[:, j] - C[:, i]  # (P, pairs, K)
+    spread = np.mean(np.abs(D[:, :, 0] - (Zbar[j] - Zbar[i])) ** 2, axis=0)
+    k = np.arange(2, C.shape[2] + 1)
+    higher = np.sum(k * np.mean(np.abs(D[:, :, 1:]) ** 2, axis=0), axis=-1)
+    T = np.zeros((n, n))
+    T[i, j] = (spread + higher) / Lp
+    cands, joint = _phase_search(
+        Zbar, x, int(N), gap, wiring, np.arange(phases) * np.pi / phases, ratio, (lo, slope), T
     )
+    factor = _grid_factor(phases, ratio)
     best = (-np.inf, None, None, None)
     V1_best = 0.0
     by_m: dict[int, list] = {}
@@ -221,15 +243,11 @@ def best_wired(
         k = int(np.argmax(P))
         if P[k] > best[0]:
             best = (float(P[k]), arr[k], float(np.asarray(R)[k]), m)
-    # what the periods' spread and the higher harmonics can add, segment by segment
-    D = C[:, j] - C[:, i]  # (P, pairs, K)
-    spread = np.mean(np.abs(D[:, :, 0] - (Zbar[j] - Zbar[i])) ** 2, axis=0)
-    k = np.arange(2, C.shape[2] + 1)
-    higher = np.sum(k * np.mean(np.abs(D[:, :, 1:]) ** 2, axis=0), axis=-1)
-    T = np.full((n, n), -np.inf)
-    T[i, j] = (spread + higher) / Lp
-    tail, _ = best_separate(T, int(N), gap)
-    bound = theta**2 * spec.omega / c * (V1_best / factor + tail)
+    Tm = np.where(T > 0, T, -np.inf)
+    tail, _ = best_separate(Tm, int(N), gap)
+    # two valid bounds: the first harmonic's and the tail's optima apart, or one
+    # programme for both (the same design must serve both: tighter)
+    bound = theta**2 * spec.omega / c * min(V1_best / factor + tail, joint)
     power, arr, R, _ = best
     ends = np.column_stack([arr[:, 0], arr[:, 1]]).ravel()
     return ends, arr[:, 2].astype(int), R, power, float(bound)
