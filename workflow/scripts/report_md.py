@@ -191,6 +191,11 @@ def design_section(study_dir, name, conditions):
              for c in conditions if (study_dir / c / "designs.json").exists()}  # fmt: skip
     if not found:
         return []
+    robust = study_dir / "robust.csv"
+    loss = {}
+    if robust.exists():
+        loss = {r["condition"]: float(r["loss_percent"]) for r in read_csv(robust)
+                if r.get("objective") == "power" and r["goal"] == "worst_case"}  # fmt: skip
     L = [
         "## Design map (one-way, beyond the paper's question)",
         "",
@@ -202,21 +207,24 @@ def design_section(study_dir, name, conditions):
         "optimum at the study's load, the power optimum and the best three segments on "
         "their own loads; dashed and dotted: the robust range (worst case, mean).",
         "",
-        "Per condition (power in W, for the scene's width): the power optimum over every "
+        "Per condition (power in W, for the scene's width): the voltage optimum at the "
+        "study's load over every station pair; the power optimum over every "
         "station pair and a continuous load; the power criterion (max A^2 / (x2 - x1) "
         "from psi alone; A the rotation difference's amplitude); what the study's ACC "
         "choice (tip study) harvests at the study's load and at its own best load; the "
         "best 3 segments on their own loads (exact on the stations), and in parallel and "
-        "in series on one load (the best found, and how far below its proven bound).",
+        "in series on one load (the best found, and how far below its proven bound); what "
+        "the robust worst-case power design loses here.",
         "",
     ]
     body = []
     for c, d in found.items():
         rows = d["designs"]
         if not rows:
-            body.append([c] + ["-"] * 9)
+            body.append([c] + ["-"] * 11)
             continue
         po = _design(rows, "power optimum")
+        vo = _design(rows, "voltage optimum")
         pc = _design(rows, "power criterion")
         tip = _design(rows, "ACC tip study")
         sep = _design(rows, "segmented", "separate", 3)
@@ -233,6 +241,7 @@ def design_section(study_dir, name, conditions):
         )
         body.append([
             c, f"{1.0 / d['period_s']:.1f}",
+            f"{rng(vo['x1_m'][0], vo['x2_m'][0])}, {fmt(vo['peak_voltage_V'], '.3g')} V",
             f"{rng(po['x1_m'][0], po['x2_m'][0])}, {fmt(po['R_Ohm'][0], '.3g')} Ohm",
             fmt(po["power_W"], ".3g"),
             pc_text,
@@ -241,11 +250,13 @@ def design_section(study_dir, name, conditions):
             (f"{best_w['wiring']}, {best_w['segments']} seg.: "
              f"+{fmt(best_w['gain_over_single_percent'], '.1f')} %" if best_w else "-"),
             fmt(gap, ".1f"),
+            fmt(loss.get(c), ".1f"),
         ])  # fmt: skip
     L += table(
-        ["condition", "f (Hz)", "power optimum", "power (W)", "power criterion",
+        ["condition", "f (Hz)", "voltage optimum", "power optimum", "power (W)",
+         "power criterion",
          "ACC tip choice: at study load / own load", "3 segments, own loads (W)",
-         "best on one load", "its bound gap (%)"],
+         "best on one load", "its bound gap (%)", "robust design's loss (%)"],
         body,
     )  # fmt: skip
     return L
