@@ -20,7 +20,17 @@ from .record import PsiRecord
 from .segments import best_segments, pair_power_matrix
 from .wiring import WIRINGS, design_power
 
-__all__ = ["power_criterion", "condition_designs"]
+__all__ = ["power_criterion", "condition_designs", "pick_design"]
+
+
+def pick_design(rows, design: str, wiring: str | None = None, segments: int | None = None):
+    """The first row of :func:`condition_designs` (or its JSON) of that ``design``, and
+    ``wiring`` and requested ``segments`` when given; None when there is none."""
+    for r in rows:
+        if r["design"] == design and (wiring is None or r["wiring"] == wiring):
+            if segments is None or r.get("requested_segments") == segments:
+                return r
+    return None
 
 
 def power_criterion(x, amplitude_pairs: np.ndarray) -> tuple[int, int]:

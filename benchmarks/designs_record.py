@@ -15,21 +15,15 @@ from pathlib import Path
 
 from rows import write_rows
 
-
-def _pick(rows, design, wiring=None, requested=None):
-    for r in rows:
-        if r["design"] == design and (wiring is None or r["wiring"] == wiring):
-            if requested is None or r.get("requested_segments") == requested:
-                return r
-    return None
+from acc.designs import pick_design
 
 
 def condition_row(name: str, d: dict) -> dict | None:
     rows = d["designs"]
     if not rows:
         return None
-    po, pc = _pick(rows, "power optimum"), _pick(rows, "power criterion")
-    tip, vo = _pick(rows, "ACC tip study"), _pick(rows, "voltage optimum")
+    po, pc = pick_design(rows, "power optimum"), pick_design(rows, "power criterion")
+    tip, vo = pick_design(rows, "ACC tip study"), pick_design(rows, "voltage optimum")
     out = {
         "condition": name,
         "frequency_hz": 1.0 / d["period_s"],
@@ -46,14 +40,14 @@ def condition_row(name: str, d: dict) -> dict | None:
         )
     for n in (2, 3):
         for wiring in ("separate", "parallel", "series"):
-            r = _pick(rows, "segmented", wiring, n)
+            r = pick_design(rows, "segmented", wiring, n)
             if r:
                 out[f"seg{n}_{wiring}_gain_percent"] = r["gain_over_single_percent"]
                 out[f"seg{n}_{wiring}_bound_gap_percent"] = 100 * (
                     1 - r["power_W"] / r["upper_bound_W"]
                 )
     for wiring in ("separate", "parallel", "series"):
-        r = _pick(rows, "strain nodes", wiring)
+        r = pick_design(rows, "strain nodes", wiring)
         if r:
             out[f"strain_nodes_{wiring}_percent"] = r["of_power_optimum_percent"]
     return out

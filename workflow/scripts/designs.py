@@ -18,7 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from acc.designs import condition_designs  # noqa: E402
+from acc.designs import condition_designs, pick_design  # noqa: E402
 from acc.periodic import limit_cycle_spectrum, mean_power  # noqa: E402
 from acc.record import load_record  # noqa: E402
 from acc.segments import pair_power_matrix  # noqa: E402
@@ -100,17 +100,6 @@ def _cell(value):
     return ";".join(f"{v:.6g}" for v in value) if isinstance(value, list) else value
 
 
-def _pick(rows, design, wiring=None, segments=None):
-    for r in rows:
-        if (
-            r["design"] == design
-            and (wiring is None or r["wiring"] == wiring)
-            and (segments is None or r.get("requested_segments", r["segments"]) == segments)
-        ):
-            return r
-    return None
-
-
 def design_map(conds, robust, path):
     if not conds:  # no condition flutters: a map that says so
         fig, ax = plt.subplots(figsize=(6, 2))
@@ -126,7 +115,7 @@ def design_map(conds, robust, path):
     fig, (a, b) = plt.subplots(1, 2, figsize=(13, 5.2), constrained_layout=True,
                                gridspec_kw={"width_ratios": [1, 1.35]})  # fmt: skip
     fast = [c["f"] > 20.0 for c in conds]  # the two flutter branches: 22-25 and 13-17 Hz
-    P = np.array([_pick(c["rows"], "power optimum")["power_W"] for c in conds])
+    P = np.array([pick_design(c["rows"], "power optimum")["power_W"] for c in conds])
     for branch, marker, label in (
         (True, "o", "fast branch (22-25 Hz)"),
         (False, "s", "slow branch (13-17 Hz)"),
@@ -137,7 +126,7 @@ def design_map(conds, robust, path):
                            cmap="viridis", vmin=P.min(), vmax=P.max(), s=90, marker=marker,
                            edgecolors="k", label=label)  # fmt: skip
     for c in conds:
-        r = _pick(c["rows"], "power optimum")
+        r = pick_design(c["rows"], "power optimum")
         a.annotate(f"[{r['x1_m'][0]:.2f}, {r['x2_m'][0]:.2f}]\n{r['R_Ohm'][0]:.0f} Ohm",
                    (c["v"], c["rho"]), fontsize=6.5, xytext=(6, 4),
                    textcoords="offset points")  # fmt: skip
@@ -153,11 +142,11 @@ def design_map(conds, robust, path):
             ("voltage optimum", dict(color="tab:red", lw=2)),
             ("power optimum", dict(color="tab:blue", lw=6, alpha=0.7)),
         ):
-            r = _pick(rows, design)
+            r = pick_design(rows, design)
             dy = 0.22 if design == "voltage optimum" else 0.0
             b.plot([r["x1_m"][0], r["x2_m"][0]], [y + dy] * 2,
                    solid_capstyle="butt", **kw)  # fmt: skip
-        seg = _pick(rows, "segmented", "separate", 3)
+        seg = pick_design(rows, "segmented", "separate", 3)
         for x1, x2 in zip(seg["x1_m"], seg["x2_m"], strict=True):
             b.plot([x1, x2], [y - 0.25] * 2, color="tab:green", lw=4, solid_capstyle="butt")
     for goal, style in (("worst_case", "--"), ("mean", ":")):

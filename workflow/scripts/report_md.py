@@ -13,6 +13,7 @@ import csv
 import json
 from pathlib import Path
 
+from acc.designs import pick_design
 from peh_io import write_bytes, write_text
 
 
@@ -173,17 +174,6 @@ def robust_section(rr):
     return L
 
 
-def _design(rows, design, wiring=None, segments=None):
-    for r in rows:
-        if (
-            r["design"] == design
-            and (wiring is None or r["wiring"] == wiring)
-            and (segments is None or r.get("requested_segments") == segments)
-        ):
-            return r
-    return None
-
-
 def design_section(study_dir, name, conditions):
     """The design map: per condition the voltage and power optima, the power criterion,
     segmented electrodes and what the study's ACC choice leaves."""
@@ -223,12 +213,12 @@ def design_section(study_dir, name, conditions):
         if not rows:
             body.append([c] + ["-"] * 11)
             continue
-        po = _design(rows, "power optimum")
-        vo = _design(rows, "voltage optimum")
-        pc = _design(rows, "power criterion")
-        tip = _design(rows, "ACC tip study")
-        sep = _design(rows, "segmented", "separate", 3)
-        wired = [_design(rows, "segmented", w, 3) for w in ("parallel", "series")]
+        po = pick_design(rows, "power optimum")
+        vo = pick_design(rows, "voltage optimum")
+        pc = pick_design(rows, "power criterion")
+        tip = pick_design(rows, "ACC tip study")
+        sep = pick_design(rows, "segmented", "separate", 3)
+        wired = [pick_design(rows, "segmented", w, 3) for w in ("parallel", "series")]
         best_w = max((w for w in wired if w), key=lambda r: r["power_W"], default=None)
         gap = (100.0 * (1 - best_w["power_W"] / best_w["upper_bound_W"])) if best_w else None
         same = pc and pc["x1_m"] == po["x1_m"] and pc["x2_m"] == po["x2_m"]
