@@ -61,13 +61,17 @@ def _single_row(kind, x, i, j, R, P, P_opt, **extra):
             "of_power_optimum_percent": 100.0 * P / P_opt, **extra}  # fmt: skip
 
 
-def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002) -> list[dict]:
+def condition_designs(
+    rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002, named=None
+) -> list[dict]:
     """Rows, one a design, of one condition's limit cycle (see the module docstring).
 
     Every row has ``design, segments, wiring, x1_m, x2_m, polarity, R_Ohm, power_W,
     of_power_optimum_percent`` (lists: one entry a segment, one load for a single
     load); the voltage optimum adds ``peak_voltage_V``, the segmented designs
-    ``upper_bound_W`` and ``gain_over_single_percent``.
+    ``upper_bound_W`` and ``gain_over_single_percent``. ``named``: ``{design: (x1, x2)}``
+    ranges chosen elsewhere (the study's ACC choices), each at the record's load and on
+    its own best.
     """
     x, theta, c = rec.x, rec.theta, rec.c
     spec = limit_cycle_spectrum(rec.t, x, rec.Q)
@@ -82,6 +86,13 @@ def condition_designs(rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002
         "voltage optimum", x, iV, jV, rec.R, Pv_study, P_opt, peak_voltage_V=eo.peak_voltage,
         power_at_own_best_load_W=float(P[iV, jV]), own_best_load_Ohm=float(Rm[iV, jV]),
     ))  # fmt: skip
+    for name, ends in (named or {}).items():
+        i, j = (int(np.argmin(np.abs(x - v))) for v in ends)
+        at = float(mean_power(spec, spec.difference(i, j), c * (x[j] - x[i]), rec.R, theta))
+        rows.append(_single_row(
+            name, x, i, j, rec.R, at, P_opt, power_at_own_best_load_W=float(P[i, j]),
+            own_best_load_Ohm=float(Rm[i, j]),
+        ))  # fmt: skip
     iC, jC = power_criterion(x, _amplitudes(rec, spec.period))
     rows.append(_single_row("power criterion", x, iC, jC, Rm[iC, jC], P[iC, jC], P_opt))
     for N in segments:

@@ -46,6 +46,7 @@ __all__ = [
     "voltage_waveform",
     "peak_voltage",
     "log_grid_bound",
+    "golden_max",
 ]
 
 #: harmonics kept by default. The flag's rotation differences hold more than 99.7 % of
@@ -148,6 +149,18 @@ def limit_cycle_spectrum(
     )
 
 
+def golden_max(f, lo: np.ndarray, hi: np.ndarray, h: float, xtol: float) -> np.ndarray:
+    """Golden-section search for the maximum of ``f`` on each bracket ``[lo, hi]`` (of
+    width at most ``2 h``) at once, to ``xtol``: the midpoints of the last brackets."""
+    g = 0.5 * (math.sqrt(5.0) - 1.0)
+    for _ in range(max(1, math.ceil(math.log(xtol / (2.0 * h)) / math.log(g)))):
+        c1, c2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = f(c1) >= f(c2)  # the maximum lies in [lo, c2]
+        hi = np.where(left, c2, hi)
+        lo = np.where(left, lo, c1)
+    return 0.5 * (lo + hi)
+
+
 def _weights(D: np.ndarray) -> np.ndarray:
     """``k^2 |D_k|^2`` averaged over the periods (axis 0): the power is quadratic in
     ``D``, so this average gives the mean power over the periods."""
@@ -218,13 +231,7 @@ def best_load(
     kbest = np.argmax(vals, axis=-1)
     lo = s[0] + h * np.maximum(kbest - 1, 0)
     hi = s[0] + h * np.minimum(kbest + 1, s.size - 1)
-    g = 0.5 * (math.sqrt(5.0) - 1.0)
-    for _ in range(max(1, math.ceil(math.log(xtol / (2.0 * h)) / math.log(g)))):
-        c1, c2 = hi - g * (hi - lo), lo + g * (hi - lo)
-        left = _G(a, np.exp(c1)) >= _G(a, np.exp(c2))  # the maximum lies in [lo, c2]
-        hi = np.where(left, c2, hi)
-        lo = np.where(left, lo, c1)
-    u = np.exp(0.5 * (lo + hi))
+    u = np.exp(golden_max(lambda sv: _G(a, np.exp(sv)), lo, hi, h, xtol))
     P = 2.0 * theta**2 * spec.omega / C * _G(a, u)
     return u / (spec.omega * C), P
 

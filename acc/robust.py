@@ -31,7 +31,7 @@ from peh_signals import NotLimitCycleError, lco_period
 
 from .optimum import evaluate_pairs
 from .params import CircuitConstants
-from .periodic import limit_cycle_spectrum, log_grid_bound
+from .periodic import _G, _weights, golden_max, limit_cycle_spectrum, log_grid_bound
 from .record import PsiRecord
 from .segments import pair_power_matrix
 
@@ -60,11 +60,8 @@ def _aggregate(values: np.ndarray, goal: str) -> np.ndarray:
 
 def _power_at(a, omega, C, theta, R):
     """``(pairs, conditions)`` power at loads ``R (pairs,)``: weights ``a (pairs, cond, K)``."""
-    k2 = np.arange(1, a.shape[-1] + 1) ** 2
-    u = (omega[None, :] * (R * C)[:, None])[..., None]  # (pairs, cond, 1)
-    return (
-        2.0 * theta**2 * omega[None, :] / C[:, None] * np.sum(a * u / (1.0 + k2 * u * u), axis=-1)
-    )
+    u = omega[None, :] * (R * C)[:, None]  # (pairs, cond)
+    return 2.0 * theta**2 * omega[None, :] / C[:, None] * _G(a, u)
 
 
 def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
@@ -99,12 +96,7 @@ def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
     def f(sv):
         return _aggregate(_power_at(a, omega, Ck, theta, np.exp(sv) / Ck), goal)
 
-    g = 0.5 * (math.sqrt(5.0) - 1.0)
-    for _ in range(max(1, math.ceil(math.log(xtol / (2.0 * h)) / math.log(g)))):
-        c1, c2 = hi - g * (hi - lo), lo + g * (hi - lo)
-        left = f(c1) >= f(c2)
-        hi, lo = np.where(left, c2, hi), np.where(left, lo, c1)
-    sv = 0.5 * (lo + hi)
+    sv = golden_max(f, lo, hi, h, xtol)
     score = f(sv)
     b = int(np.argmax(score))
     k = keep[b]
@@ -120,12 +112,7 @@ def _power_design(records, spectra, goal, grid: int = 64, xtol: float = 1e-7):
 
 def _weights_block(spectra, names, i, j):
     """``(pairs, conditions, K)`` weights ``k^2 mean_p |D_k|^2``."""
-    out = []
-    for n in names:
-        D = spectra[n].difference(i, j)
-        k2 = np.arange(1, D.shape[-1] + 1) ** 2
-        out.append(k2 * np.mean(D.real**2 + D.imag**2, axis=0))
-    return np.stack(out, axis=1)
+    return np.stack([_weights(spectra[n].difference(i, j)) for n in names], axis=1)
 
 
 def _own_best_power(spectra, rec0):

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .periodic import LimitCycleSpectrum, best_load
-from .wiring import WIRINGS, design_power
+from .wiring import WIRINGS, combine, design_power
 
 __all__ = ["SegmentedDesign", "pair_power_matrix", "best_separate", "best_wired", "best_segments"]
 
@@ -120,12 +120,12 @@ def best_separate(P: np.ndarray, N: int, gap: int) -> tuple[float, list[tuple[in
 
 
 def _wired_value(Z: np.ndarray, L: np.ndarray, s: np.ndarray, wiring: str) -> np.ndarray:
-    """The single-harmonic objective of wired designs: ``|sum s Z|^2 / sum L``
-    (parallel) or ``|sum s Z / L|^2 / sum 1 / L`` (series); the power at the best load
-    is ``theta^2 w / c`` times it. ``Z, L, s``: ``(..., N)``."""
-    if wiring == "parallel":
-        return np.abs(np.sum(s * Z, axis=-1)) ** 2 / np.sum(L, axis=-1)
-    return np.abs(np.sum(s * Z / L, axis=-1)) ** 2 / np.sum(1.0 / L, axis=-1)
+    """The single-harmonic objective of wired designs, ``|D|^2 / C`` of their equivalent
+    source per unit ``c``: ``|sum s Z|^2 / sum L`` (parallel) or ``|sum s Z / L|^2 / sum
+    1 / L`` (series); the power at the best load is ``theta^2 w / c`` times it. ``Z, L,
+    s``: ``(..., N)``."""
+    D, C = combine((s * Z)[..., None], L, wiring)
+    return np.abs(D[..., 0]) ** 2 / C
 
 
 def _grid_factor(phases: int, ratio: float) -> float:
@@ -180,6 +180,22 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds, tail):
     return sorted(found), max(bound, 0.0)
 
 
+def _tail_matrix(spec: LimitCycleSpectrum, x: np.ndarray) -> np.ndarray:
+    """What the periods' spread and the higher harmonics can add to a single-load design,
+    pair by pair (per unit ``theta^2 w / c``, each harmonic at its own best load): ``(n,
+    n)``, 0 off the upper triangle. The same for every wiring and number of segments."""
+    n = x.size
+    C = spec.coefficients  # (P, n, K)
+    i, j = np.triu_indices(n, 1)
+    D = C[:, j] - C[:, i]  # (P, pairs, K)
+    spread = np.mean(np.abs(D[:, :, 0] - D[:, :, 0].mean(axis=0)) ** 2, axis=0)
+    k = np.arange(2, C.shape[2] + 1)
+    higher = np.sum(k * np.mean(np.abs(D[:, :, 1:]) ** 2, axis=0), axis=-1)
+    T = np.zeros((n, n))
+    T[i, j] = (spread + higher) / (x[j] - x[i])
+    return T
+
+
 def best_wired(
     spec: LimitCycleSpectrum,
     x,
@@ -191,6 +207,7 @@ def best_wired(
     *,
     phases: int = 32,
     ratio: float = 1.1,
+    tail: np.ndarray | None = None,
 ):
     """Best single-load design of at most ``N`` segments, with a proven upper bound.
 
@@ -201,6 +218,8 @@ def best_wired(
     and the higher harmonics, each at its own best load (``max_u k^2 u / (1 + k^2 u^2)
     = k / 2``), bounded segment by segment by Cauchy-Schwarz (:mod:`acc.wiring`) and
     summed exactly by :func:`best_separate`.
+
+    ``tail``: :func:`_tail_matrix` of this spectrum, when already computed.
 
     Returns ``(ends (2 m,), polarities (m,), R, power, upper_bound)``.
     """
@@ -217,13 +236,7 @@ def best_wired(
     slope = float(np.max(np.abs(np.diff(Zbar)) / np.diff(x)))
     tv = float(np.sum(np.abs(np.diff(Zbar))))
     lo = V1 / tv if wiring == "parallel" else V1 / (N * slope)
-    # what the periods' spread and the higher harmonics can add, segment by segment
-    D = C[:, j] - C[:, i]  # (P, pairs, K)
-    spread = np.mean(np.abs(D[:, :, 0] - (Zbar[j] - Zbar[i])) ** 2, axis=0)
-    k = np.arange(2, C.shape[2] + 1)
-    higher = np.sum(k * np.mean(np.abs(D[:, :, 1:]) ** 2, axis=0), axis=-1)
-    T = np.zeros((n, n))
-    T[i, j] = (spread + higher) / Lp
+    T = _tail_matrix(spec, x) if tail is None else tail
     cands, joint = _phase_search(
         Zbar, x, int(N), gap, wiring, np.arange(phases) * np.pi / phases, ratio, (lo, slope), T
     )
@@ -296,8 +309,9 @@ def best_segments(
             value,
         )  # fmt: skip
     }
+    tail = _tail_matrix(spec, x)  # shared by both wirings
     for wiring in WIRINGS[1:]:
-        ends, s, R, power, bound = best_wired(spec, x, c, theta, N, wiring, gap)
+        ends, s, R, power, bound = best_wired(spec, x, c, theta, N, wiring, gap, tail=tail)
         out[wiring] = SegmentedDesign(
             wiring, tuple(x[ends[0::2]]), tuple(x[ends[1::2]]), tuple(int(v) for v in s),
             (R,), power, min(bound, value),

@@ -31,7 +31,7 @@ import numpy as np
 
 from .periodic import LimitCycleSpectrum, best_load, mean_power
 
-__all__ = ["WIRINGS", "equivalent_source", "design_power"]
+__all__ = ["WIRINGS", "combine", "equivalent_source", "design_power"]
 
 WIRINGS = ("separate", "parallel", "series")
 
@@ -39,6 +39,15 @@ WIRINGS = ("separate", "parallel", "series")
 def _check_wiring(wiring: str) -> None:
     if wiring not in WIRINGS:
         raise ValueError(f"wiring: must be one of {', '.join(WIRINGS)}, got {wiring!r}")
+
+
+def combine(Dn, Cn, wiring: str):
+    """The equivalent source ``(D, C)`` of signed segment sources ``Dn (..., N, K)`` with
+    capacitances ``Cn (..., N)`` on one load (``parallel`` or ``series``)."""
+    if wiring == "parallel":
+        return Dn.sum(axis=-2), Cn.sum(axis=-1)
+    Cs = 1.0 / np.sum(1.0 / Cn, axis=-1)
+    return Cs[..., None] * np.sum(Dn / Cn[..., None], axis=-2), Cs
 
 
 def equivalent_source(spec: LimitCycleSpectrum, x, c: float, i, j, s, wiring: str):
@@ -50,12 +59,7 @@ def equivalent_source(spec: LimitCycleSpectrum, x, c: float, i, j, s, wiring: st
     x = np.asarray(x, dtype=float)
     i, j = np.asarray(i), np.asarray(j)
     s = np.asarray(s, dtype=float)
-    Dn = spec.difference(i, j) * s[..., None]  # (P, ..., N, K)
-    Cn = c * (x[j] - x[i])
-    if wiring == "parallel":
-        return Dn.sum(axis=-2), Cn.sum(axis=-1)
-    Cs = 1.0 / np.sum(1.0 / Cn, axis=-1)
-    return Cs[..., None] * np.sum(Dn / Cn[..., None], axis=-2), Cs
+    return combine(spec.difference(i, j) * s[..., None], c * (x[j] - x[i]), wiring)
 
 
 def design_power(spec: LimitCycleSpectrum, x, c: float, theta: float, i, j, s, wiring: str, R=None):

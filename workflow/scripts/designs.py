@@ -19,11 +19,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from acc.designs import condition_designs, pick_design  # noqa: E402
-from acc.periodic import limit_cycle_spectrum, mean_power  # noqa: E402
 from acc.record import load_record  # noqa: E402
-from acc.segments import pair_power_matrix  # noqa: E402
 from peh_io import write_text  # noqa: E402
-from peh_signals import NotLimitCycleError  # noqa: E402
+from peh_signals import NotLimitCycleError, lco_period  # noqa: E402
 
 
 def one_condition(record, choices, out):
@@ -31,30 +29,22 @@ def one_condition(record, choices, out):
     if rec.outcome is not None:  # no flutter: nothing to harvest, nothing to design
         write_text(out, json.dumps({"outcome": rec.outcome, "designs": []}, indent=1))
         return
+    chosen = {}
+    for path in choices:
+        ch = json.loads(Path(path).read_text())
+        if ch.get("chosen") is not None:
+            chosen[f"ACC {ch['study']} study"] = ch["chosen"]
+    named = {name: (c["x1_m"], c["x2_m"]) for name, c in chosen.items()}
     try:
-        rows = condition_designs(rec)
+        rows = condition_designs(rec, named=named)
     except NotLimitCycleError as exc:  # a record that ends before its limit cycle settles
         write_text(out, json.dumps({"outcome": str(exc), "designs": []}, indent=1))
         return
-    opt = next(r for r in rows if r["design"] == "power optimum")["power_W"]
-    spec = limit_cycle_spectrum(rec.t, rec.x, rec.Q)
-    P, Rm = pair_power_matrix(spec, rec.x, rec.c, rec.theta)
-    for path in choices:
-        ch = json.loads(Path(path).read_text())
-        if ch.get("chosen") is None:
-            continue
-        i, j = (int(np.argmin(np.abs(rec.x - ch["chosen"][k]))) for k in ("x1_m", "x2_m"))
-        at_study = float(mean_power(spec, spec.difference(i, j), rec.c * (rec.x[j] - rec.x[i]),
-                                    rec.R, rec.theta))  # fmt: skip
-        rows.append({
-            "design": f"ACC {ch['study']} study", "segments": 1, "wiring": "single",
-            "x1_m": [float(rec.x[i])], "x2_m": [float(rec.x[j])], "polarity": [1],
-            "R_Ohm": [float(rec.R)], "power_W": at_study,
-            "of_power_optimum_percent": 100.0 * at_study / opt,
-            "peak_voltage_V": ch["chosen"]["peak_voltage_V"],
-            "power_at_own_best_load_W": float(P[i, j]), "own_best_load_Ohm": float(Rm[i, j]),
-        })  # fmt: skip
-    write_text(out, json.dumps({"period_s": spec.period, "designs": rows}, indent=1))
+    for r in rows:  # the ranking's own steady peak beside each ACC choice
+        if r["design"] in chosen:
+            r["peak_voltage_V"] = chosen[r["design"]]["peak_voltage_V"]
+    period = lco_period(rec.t, rec.Q)  # the period the designs were taken over
+    write_text(out, json.dumps({"period_s": period, "designs": rows}, indent=1))
 
 
 def _scene(cond_dir):
