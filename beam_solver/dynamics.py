@@ -164,10 +164,11 @@ class DynamicBeam:
         a0 = np.zeros_like(d0)
         ab = m.M_banded[:, 3:]
         a0[3:] = solve_banded(ab, rhs[3:])
-        extra = np.column_stack([np.zeros(k - 1), phis0[1:], dphis0[1:]]) if k > 1 else None
+        # (0, 3) without further segments
+        extra = np.column_stack([np.zeros(phis0.size - 1), phis0[1:], dphis0[1:]])
         self.state = BeamState(
             t0, d0, v0, a0, f0, np.array(g0, dtype=float), 0.0, float(phi0), float(dphis0[0]),
-            0, *(() if extra is None else (extra,)),
+            0, extra,
         )  # fmt: skip
         return self.state
 
