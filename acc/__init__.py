@@ -24,6 +24,9 @@ Designs beyond the paper, on a limit cycle's spectrum
     :mod:`acc.segments` (the best segments: exact on the stations, or with a proven
     bound), :mod:`acc.designs` (every design of one condition),
     :mod:`acc.robust` (one design for every condition)
+Convergence studies (:mod:`acc.convergence`)
+    :func:`richardson`, :func:`with_errors`: each run's error against the finest level
+    or a Richardson extrapolation, from rows of numbers
 Euler-Bernoulli cantilever modes: :mod:`acc.modes`
 """
 

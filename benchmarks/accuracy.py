@@ -3,21 +3,14 @@ available, and what each run cost.
 
     python benchmarks/accuracy.py results/accuracy --out benchmarks/measured/accuracy [--mesh]
 
-Runs are the conditions of ``config/accuracy.yaml``: ``<branch>_<level>`` (mesh levels at
-their own step), ``<branch>_<level>_dt2`` / ``_dth`` (the level's step doubled / halved),
-``<branch>_<level>_cont`` (the level's limit cycle warm-started with nothing changed:
-the control) and ``<branch>_<lever>`` (one parameter changed on the coarse limit cycle).
-For every
-run: frequency, tip amplitude, the full-coverage peak voltage, the ACC range and its
-voltage in both studies, steps, wall time and core-seconds per simulated period, and
-with ``--mesh`` the worst mesh quality of every written time (checkMesh).
-
-Errors, per branch: a mesh level against the finest level run, or against a Richardson
-extrapolation when three consecutive levels converge monotonically with an observed
-order between 0.5 and 4 (the record says which and the order); a step or lever against
-the control of its source (what the continuation alone moves), else the run it was
-changed from. Writes
-<out>_runs.{json,csv}, <out>_runs.md (the table) and <out>_pareto.png.
+Runs are the conditions of ``config/accuracy.yaml`` (their names: see
+:mod:`acc.convergence`). This script reads each run's folder: frequency, tip amplitude,
+the full-coverage peak voltage, the ACC range and its voltage in both studies, steps,
+wall time and core-seconds per simulated period, and with ``--mesh`` the worst mesh
+quality of every written time (checkMesh). The errors against the finest level or a
+Richardson extrapolation are :func:`acc.convergence.with_errors`'. Writes
+<out>_runs.{json,csv}, <out>_runs.md (the table), <out>_references.json,
+<out>_two_way.{json,csv} and <out>_pareto.png.
 """
 
 from __future__ import annotations
@@ -31,34 +24,9 @@ from pathlib import Path
 from rows import write_rows
 from study_cost import condition_row
 
-#: mesh levels in order; each has twice the cells of the one before (sqrt 2 a direction)
-LEVELS = ("coarse", "medium", "fine", "finer", "finest")
-RATIO = math.sqrt(2.0)
-QUANTITIES = ("frequency_hz", "tip_amplitude_m", "voltage_peak_V", "tip_acc_V", "length_acc_V")
-LABELS = {
-    "frequency_hz": "frequency",
-    "tip_amplitude_m": "tip amplitude",
-    "voltage_peak_V": "full-coverage voltage",
-    "tip_acc_V": "ACC-range voltage (tip study)",
-    "length_acc_V": "ACC-range voltage (length study)",
-}
+from acc.convergence import LABELS, run_kind, table, with_errors
+
 NAME = re.compile(r"^(?P<branch>[a-z])_(?P<rest>.+)$")
-
-
-def _kind(rest: str) -> tuple[str, str | None]:
-    """("level", level) for a mesh level, ("step", level) for its step halved or doubled,
-    ("warm", level) for the level warm-started from a coarser one's limit cycle (its bias
-    against the level from rest), ("lever", None) for anything else."""
-    if rest in LEVELS:
-        return "level", rest
-    if rest.endswith("_cont") and rest[: -len("_cont")] in LEVELS:
-        return "control", rest[: -len("_cont")]
-    base, _, tail = rest.rpartition("_")
-    if base in LEVELS and tail in ("dt2", "dth"):
-        return "step", base
-    if base in LEVELS and tail == "warm":
-        return "warm", base
-    return "lever", None
 
 
 def run_rows(study_dir: Path, mesh: bool) -> list[dict]:
@@ -68,7 +36,7 @@ def run_rows(study_dir: Path, mesh: bool) -> list[dict]:
         row = condition_row(cond, mesh) if m else None
         if row is None or "frequency_hz" not in row:
             continue
-        kind, level = _kind(m["rest"])
+        kind, level = run_kind(m["rest"])
         row.update(branch=m["branch"], kind=kind, level=level or "coarse")
         for study in ("tip", "length"):
             path = cond / f"acc/{study}/choice_{study}.json"
@@ -119,118 +87,6 @@ def two_way_rows(study_dir: Path) -> list[dict]:
             "settled": s.get("stopped") == "limit cycle", "wall_s": s.get("seconds"),
         })  # fmt: skip
     return rows
-
-
-def richardson(values: list[float]) -> tuple[float, float] | None:
-    """(extrapolated value, observed order) of three levels refined by RATIO, when they
-    converge monotonically with an order in [1, 4]; else None. Below first order the
-    levels are not in the asymptotic range of a second-order discretisation, and the
-    extrapolation (a correction of 1 / (RATIO**p - 1), 4.4 times the last difference at
-    p = 0.5) says more about the order than about the limit."""
-    q1, q2, q3 = values
-    if q2 == q3 or q1 == q2:
-        return None
-    ratio = (q1 - q2) / (q2 - q3)
-    if ratio <= 1.0:
-        return None
-    order = math.log(ratio) / math.log(RATIO)
-    if not 1.0 <= order <= 4.0:
-        return None
-    return q3 + (q3 - q2) / (RATIO**order - 1.0), order
-
-
-def references(rows: list[dict]) -> dict:
-    """Per branch and quantity: the value the mesh levels are judged against, and how."""
-    out = {}
-    for branch in sorted({r["branch"] for r in rows}):
-        levels = sorted((r for r in rows if r["branch"] == branch and r["kind"] == "level"),
-                        key=lambda r: LEVELS.index(r["level"]))  # fmt: skip
-        for q in QUANTITIES:
-            have = [r for r in levels if r.get(q) is not None]
-            if not have:
-                continue
-            ref = {"value": have[-1][q], "run": have[-1]["condition"],
-                   "how": f"finest level run ({have[-1]['level']})"}  # fmt: skip
-            if len(have) >= 3:
-                three = [r[q] for r in have[-3:]]
-                got = richardson(three)
-                if got is not None:
-                    ref = {"value": got[0], "order": got[1],
-                           "how": f"Richardson from {', '.join(r['level'] for r in have[-3:])}"
-                                  f" (observed order {got[1]:.2f})"}  # fmt: skip
-            out[(branch, q)] = ref
-    return out
-
-
-def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
-    refs = references(rows)
-    by_name = {r["condition"]: r for r in rows}
-    for r in rows:
-        base = None
-        if r["kind"] == "warm":  # against the same level from rest
-            base = by_name.get(f"{r['branch']}_{r['level']}")
-            r["compared_with"] = base["condition"] if base else None
-        elif r["kind"] not in ("level", "control"):
-            # a warm-started run against the same warm start with nothing changed (the
-            # control: what the continuation alone moves), else against its source
-            src = r.get("warm_start_from")
-            control = by_name.get(f"{src}_cont") if src and src != "rest" else None
-            base = control or by_name.get(src) or by_name.get(f"{r['branch']}_coarse")
-            r["compared_with"] = base["condition"] if base else None
-        for q in QUANTITIES:
-            if r.get(q) is None:
-                continue
-            ref = refs.get((r["branch"], q))
-            if ref is not None and ref.get("run") != r["condition"]:  # not its own reference
-                r[f"{q}_error_percent"] = 100.0 * (r[q] / ref["value"] - 1.0)
-            if base is not None and base.get(q) is not None:
-                r[f"{q}_change_percent"] = 100.0 * (r[q] / base[q] - 1.0)
-        finest = [x for x in rows if x["branch"] == r["branch"] and x["kind"] == "level"]
-        finest = max(finest, key=lambda x: LEVELS.index(x["level"])) if finest else None
-        if finest is not None and finest is not r:  # beside the reference: the finest run
-            for q in QUANTITIES:
-                if r.get(q) is not None and finest.get(q):
-                    r[f"{q}_vs_finest_percent"] = 100.0 * (r[q] / finest[q] - 1.0)
-        for study in ("tip", "length"):
-            if finest is not None and f"{study}_acc_x1_m" in r and f"{study}_acc_x1_m" in finest:
-                shift = max(abs(r[f"{study}_acc_x1_m"] - finest[f"{study}_acc_x1_m"]),
-                            abs(r[f"{study}_acc_x2_m"] - finest[f"{study}_acc_x2_m"]))  # fmt: skip
-                r[f"{study}_acc_shift_mm"] = 1000.0 * shift
-    return rows, {f"{b}:{q}": v for (b, q), v in refs.items()}
-
-
-def table(rows: list[dict]) -> str:
-    head = ["run", "kind", "cells", "dt (s)", "f (Hz)", "tip amp. (m)", "V full", "tip ACC (m), V",
-            "length ACC (m), V", "error f / tip / V full / V ACC (%)", "core-s / period",
-            "unconverged", "worst non-orth."]  # fmt: skip
-    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
-
-    def pct(r, q):
-        key = f"{q}_error_percent" if r["kind"] == "level" else f"{q}_change_percent"
-        v = r.get(key)
-        return ("ref" if r["kind"] == "level" else "-") if v is None else f"{v:+.2f}"
-
-    def acc(r, s):
-        if f"{s}_acc_x1_m" not in r:
-            return "-"
-        return f"[{r[f'{s}_acc_x1_m']:.3f}, {r[f'{s}_acc_x2_m']:.3f}], {r[f'{s}_acc_V']:.1f}"
-
-    for r in rows:
-        errs = " / ".join(pct(r, q) for q in ("frequency_hz", "tip_amplitude_m",
-                                              "voltage_peak_V", "tip_acc_V"))  # fmt: skip
-        cost = r.get("core_s_per_period")
-        mesh = r.get("max_non_orthogonality")
-        lines.append(
-            f"| {r['condition']} | {r['kind']} | {r.get('cells')} | {r['dt_s']:.3g} | "
-            f"{r['frequency_hz']:.3f} | {r['tip_amplitude_m']:.4f} | "
-            f"{r.get('voltage_peak_V') or float('nan'):.2f} | {acc(r, 'tip')} | "
-            f"{acc(r, 'length')} | {errs} | {'-' if cost is None else f'{cost:.0f}'} | "
-            f"{r['unconverged_steps']} | {'-' if mesh is None else f'{mesh:.1f}'} |"
-        )
-    lines += ["", "Errors: a mesh level against its branch's reference (the finest level, or a "
-              "Richardson value where named); a step or lever: the change against the run it "
-              "was changed from."]  # fmt: skip
-    return "\n".join(lines)
 
 
 def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None:

@@ -29,7 +29,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from foamlib import FoamFile
+from foamlib import FoamCase, FoamFile
 
 from openfoam_cases import FluidRun, build_case, find_shim
 from openfoam_cases.foam import foam_env
@@ -77,14 +77,13 @@ def uncoupled(case, steps: tuple[int, int], outer: int) -> dict:
     """Wall time per outer corrector of the same case with the beam patches fixed."""
     root = Path(tempfile.mkdtemp(prefix="uncoupled-", dir=case.path.parent))
     try:
-        shutil.copytree(case.path, root / "c", ignore=shutil.ignore_patterns("postProcessing"))
-        c = root / "c"
+        c = FoamCase(case.path).copy(root / "c").path
         with FoamFile(c / "0/pointDisplacement") as f:
             for name in case.manifest.beam_patches:
                 f["boundaryField"][name] = {"type": "fixedValue", "value": [0.0, 0.0, 0.0]}
         walls = []
         for n in steps:
-            with FoamFile(c / "system/controlDict") as f:
+            with FoamCase(c).control_dict as f:
                 f["endTime"] = n * case.manifest.dt * (1 + 1e-9)
                 f["writeInterval"] = 1e3
             t0 = time.perf_counter()

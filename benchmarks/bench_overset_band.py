@@ -37,7 +37,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from foamlib import FoamFieldFile, FoamFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 
 from openfoam_cases import TravellingWave, build_case, find_shim
 from openfoam_cases.case import FluidCase, Manifest
@@ -157,7 +157,7 @@ def build(args, root: Path) -> Path:
     ]
     write_dict(case / "system/blockMeshDict", m.block_mesh_dict())
     run_utility("blockMesh", case)
-    run_utility("mergeMeshes", case, [str(case), str(band), "-overwrite"])
+    run_utility("mergeMeshes", case, [str(case.absolute()), str(band.absolute()), "-overwrite"])
     _fields(case, band, args.outer)
     _controls(case)
     _lumped_axis(case, args.after)
@@ -236,7 +236,7 @@ def _controls(case: Path) -> None:
                 "tolerance": 1e-7,
                 "relTol": 0.01 if k == "p" else 0.0,
             }
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         f["libs"] = ["overset", "lumpedPointMotion", "fvMotionSolvers", "forces"]
         f["functions"] = {}
 
@@ -283,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     tic = time.perf_counter()
     case = build(args, args.work)
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         f["deltaT"] = args.dt
         f["writeInterval"] = args.write_interval
     wave = TravellingWave.with_tip(

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from foamlib import FoamFieldFile, FoamFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 
 from peh_io import atomic_dir
 from peh_scene import Scene
@@ -37,7 +37,7 @@ from .case_setup import (
 )
 from .checkmesh import check_mesh
 from .existing import build_existing
-from .foam import run_utility
+from .foam import foamlib_runs, run_utility
 from .geometry import COARSE_CELLS_ALONG_BEAM, MESH_LEVELS, Geometry, geometry_for
 from .geometry.base import Baffle
 from .lumped_point import LumpedAxis, lumped_locations
@@ -157,10 +157,12 @@ def _write_fields(case: Path, geometry: Geometry, fluid: Fluid) -> None:
 def _parabolic_inlet(case: Path, geometry: Geometry, mean_speed: float) -> None:
     """Replace the inlet's uniform U by the channel's parabolic profile of ``mean_speed``.
 
-    The inlet face centres come from OpenFOAM itself (``writeCellCentres``).
+    The inlet face centres come from OpenFOAM itself (foamlib's ``cell_centers``, which
+    runs ``writeCellCentres``).
     """
-    run_utility("postProcess", case, ["-func", "writeCellCentres", "-time", "0"])
-    centres = np.asarray(FoamFieldFile(case / "0/C").boundary_field[geometry.inlet]["value"])
+    with foamlib_runs():
+        cell_centres = FoamCase(case)[0].cell_centers()
+    centres = np.asarray(cell_centres.boundary_field[geometry.inlet]["value"])
     for name in ("C", "Cx", "Cy", "Cz", "V"):
         (case / "0" / name).unlink(missing_ok=True)
     ys = [y for _x, y in geometry.mesh.vertices]
@@ -180,7 +182,7 @@ def write_controls(
     functions: dict[str, Any],
 ) -> None:
     """``system/controlDict`` and the PIMPLE section of ``system/fvSolution``."""
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         f["application"] = "pimpleFoam"
         f["libs"] = ["lumpedPointMotion", "fvMotionSolvers", "forces"]
         f["startFrom"] = "startTime"
@@ -204,7 +206,7 @@ def write_controls(
 def write_solver_controls(case: Path, fluid: Fluid) -> None:
     """The fluid's solver controls: time step, write interval and the PIMPLE loop. A warm
     start may change these on a copied case (they do not change the mesh or the fields)."""
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         f["deltaT"] = float(fluid.dt)
         f["writeInterval"] = float(fluid.write_interval)
         # adjustableRunTime lands on the write times also with an adaptive step, so the

@@ -56,7 +56,7 @@ def _problems_of_source(src: Path, beam_patches: list[str]) -> list[str]:
     problems: list[str] = []
     if not (src / "system/controlDict").is_file():
         return [f"fluid.case.path: {src} is not an OpenFOAM case (no system/controlDict)"]
-    app = str(FoamFile(src / "system/controlDict").get("application", "pimpleFoam"))
+    app = str(FoamCase(src).control_dict.get("application", "pimpleFoam"))
     compressible = (src / "constant/thermophysicalProperties").is_file()
     if app not in INCOMPRESSIBLE_SOLVERS or compressible:
         why = "constant/thermophysicalProperties" if compressible else f"application {app}"
@@ -101,7 +101,7 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
     fluid = scene.fluid
     assert fluid is not None
     beams = list(fluid.case.beam_patches)  # type: ignore[union-attr]
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         libs = [str(v).strip('"') for v in (f.get("libs") or [])]
         for lib in ("lumpedPointMotion", "fvMotionSolvers", "forces"):
             if lib not in libs and f"lib{lib}.so" not in libs:
@@ -226,7 +226,7 @@ def build_existing(
             density=fluid.density,
             viscosity=nu_value * fluid.density,
             inlet_velocity=fluid.inlet_velocity,
-            dt=float(FoamFile(tmp / "system/controlDict")["deltaT"]),
+            dt=float(FoamCase(tmp).control_dict["deltaT"]),
             cells=report.cells,
             viscous_traction=fluid.viscous_traction,
         ).write(tmp / MANIFEST_NAME)

@@ -3,16 +3,21 @@ and the time directories they write."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import shutil
 import subprocess
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
+
+from foamlib import FoamCase
 
 __all__ = [
     "FoamError",
     "FOAM_DIR",
     "foam_env",
+    "foamlib_runs",
     "have_openfoam",
     "log_tail",
     "run_utility",
@@ -69,14 +74,32 @@ def log_tail(path: Path, lines: int = 30) -> str:
     return "\n".join(text.splitlines()[-lines:])
 
 
+@contextlib.contextmanager
+def foamlib_runs() -> Iterator[None]:
+    """Where foamlib starts an OpenFOAM executable: with the Debian installation's
+    environment (foamlib passes this process's on, and Debian's executables need
+    ``WM_PROJECT_DIR``), and its progress bar kept off stdout, where our CLIs print
+    their JSON."""
+    for key, value in foam_env().items():
+        os.environ.setdefault(key, value)
+    with contextlib.redirect_stdout(io.StringIO()):
+        yield
+
+
 def run_utility(
     name: str,
     case: Path,
     args: Sequence[str] = (),
     log: Path | None = None,
     check: bool = True,
-) -> subprocess.CompletedProcess[bytes]:
-    """Run an OpenFOAM utility on ``case``, its output going to ``log`` (``log.<name>``).
+) -> int:
+    """Run an OpenFOAM utility on ``case`` through foamlib (``FoamCase.run``, serial), its
+    output going to ``log`` (``log.<name>``, written anew). Returns the exit code. It runs
+    in the case folder: a path among ``args`` must be absolute.
+
+    Ours on top of foamlib's (besides :func:`foamlib_runs`): a missing executable named
+    as such, and a failure that carries the log's tail, also when the utility printed
+    ``FOAM FATAL`` and still exited 0 (some of them do).
 
     Raises
     ------
@@ -85,25 +108,19 @@ def run_utility(
         ``FOAM FATAL``.
     """
     case = Path(case)
-    exe = shutil.which(name)
-    if exe is None:
+    if shutil.which(name) is None:
         raise FoamError(f"{name}: not found on PATH (is the Debian 'openfoam' package installed?)")
-    log = Path(log) if log is not None else case / f"log.{name}"
-    with open(log, "wb") as out:
-        proc = subprocess.run(
-            [exe, "-case", str(case), *args],
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            env=foam_env(),
-            check=False,
-        )
-    if check:
-        text = log.read_text(errors="replace")
-        if proc.returncode != 0 or "FOAM FATAL" in text:
-            raise FoamError(
-                f"{name} failed on {case} (exit code {proc.returncode})", log, log_tail(log)
-            )
-    return proc
+    log = Path(log).absolute() if log is not None else case.absolute() / f"log.{name}"
+    log.unlink(missing_ok=True)  # foamlib appends; a log holds one run
+    try:
+        with foamlib_runs():
+            FoamCase(case).run([name, *args], cpus=1, check=True, log=log)
+        code = 0
+    except subprocess.CalledProcessError as err:
+        code = err.returncode
+    if check and (code != 0 or "FOAM FATAL" in log.read_text(errors="replace")):
+        raise FoamError(f"{name} failed on {case} (exit code {code})", log, log_tail(log))
+    return code
 
 
 def time_directories(path: str | Path) -> list[tuple[float, Path]]:

@@ -26,7 +26,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from foamlib import FoamFile
+from foamlib import FoamCase, FoamFile
 
 from .case import FluidCase
 from .foam import FoamError, run_utility, time_directories
@@ -158,16 +158,16 @@ def _map_fields(case: Path, source_case: Path, source_time: str) -> None:
         (src_time / "polyMesh").symlink_to((source_case / source_time / "polyMesh").resolve())
         for name in MAPPED:
             shutil.copy2(source_case / source_time / name, src_time / name)
-        with FoamFile(case / "system/controlDict") as f:
+        with FoamCase(case).control_dict as f:
             start = f.get("startFrom")
             f["startFrom"] = "latestTime"
         try:
             run_utility(
                 "mapFields",
                 case,
-                [str(scratch), "-consistent", "-sourceTime", source_time],
+                [str(scratch.absolute()), "-consistent", "-sourceTime", source_time],
                 log=case / "log.mapFields",
             )
         finally:
-            with FoamFile(case / "system/controlDict") as f:
+            with FoamCase(case).control_dict as f:
                 f["startFrom"] = start if start is not None else "startTime"

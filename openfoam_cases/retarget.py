@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from foamlib import FoamFieldFile, FoamFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 
 from peh_io import write_json
 
@@ -41,7 +41,7 @@ def retarget_condition(
         f["nu"] = float(viscosity) / float(density)
     with FoamFile(case / "system/lumpedPointMovement") as f:
         f["forces"]["rhoRef"] = float(density)
-    with FoamFile(case / "system/controlDict") as f:
+    with FoamCase(case).control_dict as f:
         functions = f["functions"]
         for name in list(functions):
             if functions[name].get("type") == "forces":

@@ -174,7 +174,7 @@ def prepare_case(path: Path, options: FluidOptions, shim: bool) -> Path:
     elif options.processes == 1 and parts:  # a parallel run resumed serially
         undecompose(path)
     if options.end_time is not None:
-        with FoamFile(path / "system/controlDict") as f:
+        with FoamCase(path).control_dict as f:
             f["endTime"] = float(options.end_time)
     if options.n_outer is not None:
         with FoamFile(path / "system/fvSolution") as f:
@@ -239,7 +239,7 @@ class FluidRun:
 
     def _write_interval(self) -> float | None:
         """The case's field write interval, s (None unless it writes by run time)."""
-        with FoamFile(self.case.path / "system/controlDict") as f:
+        with FoamCase(self.case.path).control_dict as f:
             if str(f.get("writeControl", "")) not in ("runTime", "adjustableRunTime"):
                 return None
             return float(f["writeInterval"])

@@ -1,7 +1,6 @@
 """Each benchmark script imports the package as a user would and answers --help; the
-accuracy table's Richardson step against a series of known order."""
+cost estimate's schedule on a known graph."""
 
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -19,22 +18,6 @@ def test_benchmark_script_answers_help(script):
                          capture_output=True, text=True, timeout=120)  # fmt: skip
     assert run.returncode == 0, run.stderr[-2000:]
     assert "usage:" in run.stdout
-
-
-def test_richardson_recovers_a_known_order_and_limit():
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    from accuracy import RATIO, richardson
-
-    h = [1.0, 1 / RATIO, 1 / RATIO**2]  # coarse, medium, fine
-    q = [10.0 + 3.0 * x**2 for x in h]
-    value, order = richardson(q)
-    assert order == pytest.approx(2.0, rel=1e-9)
-    assert value == pytest.approx(10.0, rel=1e-9)
-    assert richardson([10.0, 11.0, 10.5]) is None  # oscillating: no clean order
-    assert richardson([10.0, 10.5, 11.2]) is None  # the differences grow: diverging
-    assert math.isclose(richardson([12.0, 11.0, 10.5])[1], 2.0)
-    # below first order: not taken as a clean order
-    assert richardson([10.0 + 3.0 * x**0.6 for x in h]) is None
 
 
 def test_the_cost_estimate_schedules_a_known_graph():

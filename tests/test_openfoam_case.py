@@ -7,7 +7,7 @@ import signal
 
 import numpy as np
 import pytest
-from foamlib import FoamFile
+from foamlib import FoamCase, FoamFile
 
 from openfoam_cases import BuildError, FluidFailed, FluidRun, build_case, have_openfoam
 from openfoam_cases.geometry.base import MESH_LEVELS
@@ -296,7 +296,7 @@ def test_retarget_sets_every_place_of_the_flow_condition(tiny_case, tmp_path):
     assert list(FoamFieldFile(case / "0/U").boundary_field["inlet"]["value"]) == [10.3, 0, 0]
     assert FoamFile(case / "constant/transportProperties")["nu"] == pytest.approx(0.2 / 17.5)
     assert FoamFile(case / "system/lumpedPointMovement")["forces"]["rhoRef"] == 17.5
-    assert FoamFile(case / "system/controlDict")["functions"]["beamForces"]["rhoInf"] == 17.5
+    assert FoamCase(case).control_dict["functions"]["beamForces"]["rhoInf"] == 17.5
     m = Manifest.read(case / MANIFEST_NAME)
     assert (m.inlet_velocity, m.density, m.viscosity) == (10.3, 17.5, 0.2)
 
@@ -311,12 +311,12 @@ def test_solver_controls_rewritten_on_a_copied_case(tiny_case, tmp_path):
 
     case = tmp_path / "case"
     shutil.copytree(tiny_case.path, case)
-    functions_before = FoamFile(case / "system/controlDict")["functions"].as_dict()
+    functions_before = FoamCase(case).control_dict["functions"].as_dict()
     scene = tiny_scene(dt=3e-4, outer_correctors=7, outer_tolerance=1e-5, correctors=2,
                        max_courant=2.5, mesh_flux_tolerance=2e-3, pressure_tolerance=3e-6,
                        pressure_relative_tolerance=0.04)  # fmt: skip
     write_solver_controls(case, scene.fluid)
-    cd = FoamFile(case / "system/controlDict")
+    cd = FoamCase(case).control_dict
     assert (cd["deltaT"], cd["maxDeltaT"], cd["maxCo"]) == (3e-4, 3e-4, 2.5)
     assert cd["adjustTimeStep"] is True
     assert cd["functions"].as_dict() == functions_before

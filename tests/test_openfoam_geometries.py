@@ -7,7 +7,7 @@ import shutil
 
 import numpy as np
 import pytest
-from foamlib import FoamFieldFile, FoamFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 from numpy.testing import assert_allclose
 
 from openfoam_cases import BuildError, FluidRun, build_case, have_openfoam
@@ -160,7 +160,7 @@ def test_inclined_case_of_ones_own_runs_at_rest_without_moving(own_case, tmp_pat
     case = build_case(own_scene(own_case), tmp_path / "c", end_time=0.003)
     lp = FoamFile(case.path / "system/lumpedPointMovement")
     assert_allclose(lp["axis"], [math.cos(math.radians(20)), math.sin(math.radians(20)), 0])
-    with FoamFile(case.path / "system/controlDict") as f:
+    with FoamCase(case.path).control_dict as f:
         f["writeInterval"] = 0.003
     with FluidRun(case) as fluid:
         pts, ang = fluid.rest()
@@ -176,7 +176,7 @@ def test_case_of_ones_own_refusals(own_case, tmp_path):
         build_case(own_scene(own_case, beam_patches=["flapTp", "flapBottom"]), tmp_path / "a")
     bad = tmp_path / "compressible"
     shutil.copytree(own_case, bad)
-    with FoamFile(bad / "system/controlDict") as f:
+    with FoamCase(bad).control_dict as f:
         f["application"] = "rhoPimpleFoam"
     with pytest.raises(BuildError, match="rhoPimpleFoam is not an incompressible solver"):
         build_case(own_scene(bad), tmp_path / "b")

@@ -147,8 +147,10 @@ def test_drag_converges_with_mesh_and_time_step(tmp_path):
     """Viscous drag of the rigid flag at zero incidence after the start-up (t = 0.3 s) on
     three meshes (sqrt 2 per level) with the time step refined alongside; observed order."""
     drags = []
-    for level, cells in enumerate((14, 20, 28)):
-        dt = 1e-3 / 2 ** (level / 2)
+    # the step refined with the cells (about sqrt 2), each a whole fraction of the 0.01 s
+    # write interval (the scene refuses others)
+    for cells, steps_per_write in ((14, 10), (20, 14), (28, 20)):
+        dt = 0.01 / steps_per_write
         case = build_case(scene(cells=cells, dt=dt, outer=2), tmp_path / f"c{cells}", end_time=0.3)
         with FluidRun(case) as fluid:
             pts, ang = fluid.rest()
@@ -160,7 +162,9 @@ def test_drag_converges_with_mesh_and_time_step(tmp_path):
     order = math.log(abs(d1 - d2) / abs(d2 - d3)) / math.log(math.sqrt(2))
     print(f"drag {drags} N/m, observed order {order:.2f}")
     assert abs(d2 - d3) < abs(d1 - d2)  # converging
-    assert order > 0.5
+    # second-order space and time: measured 2.52 (152.0, 164.1, 169.2 N/m); a first-order
+    # term left in either (order about 1) fails, as does a level that jumps (order > 3.5)
+    assert 1.5 < order < 3.5
 
 
 def test_viscous_traction_matches_forces_function_object_lagged_one_step(tmp_path):

@@ -105,7 +105,7 @@ def start_case(plan: StartPlan, scene: Scene, out_dir: Path, say=None):
     """Carry the plan out: the run's fluid case, ready for pimpleFoam. Returns (case,
     checkpoint of a resume or None, warm-start state or None, the source's scene or
     None)."""
-    from foamlib import FoamFile
+    from foamlib import FoamCase
 
     from openfoam_cases import FluidCase, build_case
 
@@ -115,7 +115,7 @@ def start_case(plan: StartPlan, scene: Scene, out_dir: Path, say=None):
     now = scene.model_dump(mode="json")
     if plan.kind == "resume":
         write_json(out_dir / "scene.json", now)
-        with FoamFile(out_dir / "fluid/system/controlDict") as f:
+        with FoamCase(out_dir / "fluid").control_dict as f:
             f["startFrom"] = "latestTime"
         return FluidCase(out_dir / "fluid"), plan.checkpoint, None, None
     if plan.kind == "warm":

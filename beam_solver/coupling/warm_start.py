@@ -137,9 +137,9 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
     shutil.rmtree(out_dir / CHECKPOINTS, ignore_errors=True)
     with atomic_dir(case_dir) as tmp:  # a copy cut short leaves no case behind
         shutil.copytree(src_case, tmp, ignore=ignore, dirs_exist_ok=True)
-    from foamlib import FoamFile
+    from foamlib import FoamCase
 
-    with FoamFile(case_dir / "system/controlDict") as f:
+    with FoamCase(case_dir).control_dict as f:
         f["startFrom"] = "latestTime"
     if new_condition:
         from openfoam_cases.retarget import retarget_condition
@@ -165,7 +165,7 @@ def warm_case(scene: Scene, out_dir: Path, source: Path, say):
 def _level_case(scene: Scene, out_dir: Path, src_case: Path, time_name: str, checkpoint, say):
     """A case of the scene's own mesh level carrying the source's flow at the checkpoint:
     built afresh, its mesh moved to the beam's interface there, U and p mapped."""
-    from foamlib import FoamFile
+    from foamlib import FoamCase
 
     from openfoam_cases import build_case
     from openfoam_cases.level_map import map_flow_onto
@@ -182,7 +182,7 @@ def _level_case(scene: Scene, out_dir: Path, src_case: Path, time_name: str, che
     except BaseException:  # no half-mapped case: the next attempt builds it again
         shutil.rmtree(case_dir, ignore_errors=True)
         raise
-    with FoamFile(case_dir / "system/controlDict") as f:
+    with FoamCase(case_dir).control_dict as f:
         f["startFrom"] = "latestTime"
     return case
 

@@ -1,0 +1,76 @@
+"""The convergence study's errors (acc.convergence) against series of known order and
+limit: a Richardson value exactly where the levels are in their asymptotic range, the
+finest run where they are not, and steps and levers against their control."""
+
+import math
+
+import pytest
+
+from acc.convergence import RATIO, richardson, run_kind, table, with_errors
+
+H = [1.0, 1 / RATIO, 1 / RATIO**2, 1 / RATIO**3]  # coarse, medium, fine, finer
+
+
+def test_richardson_recovers_a_known_order_and_limit():
+    value, order = richardson([10.0 + 3.0 * x**2 for x in H[:3]])
+    assert order == pytest.approx(2.0, rel=1e-9)
+    assert value == pytest.approx(10.0, rel=1e-9)
+    assert richardson([10.0, 11.0, 10.5]) is None  # oscillating: no clean order
+    assert richardson([10.0, 10.5, 11.2]) is None  # the differences grow: diverging
+    assert math.isclose(richardson([12.0, 11.0, 10.5])[1], 2.0)
+    # below first order: not taken as a clean order
+    assert richardson([10.0 + 3.0 * x**0.6 for x in H[:3]]) is None
+
+
+def test_run_names_say_what_each_run_is():
+    assert run_kind("fine") == ("level", "fine")
+    assert run_kind("coarse_dt2") == ("step", "coarse")
+    assert run_kind("medium_dth") == ("step", "medium")
+    assert run_kind("coarse_cont") == ("control", "coarse")
+    assert run_kind("medium_warm") == ("warm", "medium")
+    assert run_kind("outer1e-3") == ("lever", None)
+
+
+def _row(name, level, kind, amp, **extra):
+    return {"condition": name, "branch": name[0], "kind": kind, "level": level,
+            "tip_amplitude_m": amp, "dt_s": 1e-4, "frequency_hz": 20.0,
+            "unconverged_steps": 0, **extra}  # fmt: skip
+
+
+def test_levels_against_richardson_and_levers_against_their_control():
+    """Tip amplitudes 0.1 (1 - 0.2 h^2) on four levels: every level's error is the
+    series' own -20 h^2 %, the reference is the limit 0.1 with order 2; the finest
+    level's ACC range shifted by one 5 mm candidate; a lever against the control."""
+    amps = [0.1 * (1 - 0.2 * x**2) for x in H]
+    levels = ("coarse", "medium", "fine", "finer")
+    rows = [_row(f"f_{lvl}", lvl, "level", a, tip_acc_x1_m=0.53, tip_acc_x2_m=0.70,
+                 tip_acc_V=50.0)
+            for lvl, a in zip(levels, amps, strict=True)]  # fmt: skip
+    rows[0]["tip_acc_x1_m"] = 0.525
+    rows += [
+        _row("f_coarse_cont", "coarse", "control", 0.0805),
+        _row("f_outer", "coarse", "lever", 0.0805 * 1.01, warm_start_from="f_coarse"),
+    ]
+    rows, refs = with_errors(rows)
+    ref = refs["f:tip_amplitude_m"]
+    assert ref["value"] == pytest.approx(0.1, rel=1e-9)
+    assert ref["order"] == pytest.approx(2.0, rel=1e-9)
+    by = {r["condition"]: r for r in rows}
+    for lvl, x in zip(("coarse", "medium", "fine", "finer"), H, strict=True):
+        assert by[f"f_{lvl}"]["tip_amplitude_m_error_percent"] == pytest.approx(-20 * x**2)
+    assert by["f_coarse"]["tip_acc_shift_mm"] == pytest.approx(5.0)
+    assert by["f_fine"]["tip_acc_shift_mm"] == pytest.approx(0.0)
+    lever = by["f_outer"]
+    assert lever["compared_with"] == "f_coarse_cont"
+    assert lever["tip_amplitude_m_change_percent"] == pytest.approx(1.0)
+    assert "| f_outer | lever |" in table(rows)
+
+
+def test_without_a_clean_order_the_finest_run_is_the_reference():
+    rows = [_row("s_coarse", "coarse", "level", 0.10), _row("s_medium", "medium", "level", 0.12),
+            _row("s_fine", "fine", "level", 0.11)]  # fmt: skip
+    rows, refs = with_errors(rows)
+    assert refs["s:tip_amplitude_m"]["run"] == "s_fine"
+    by = {r["condition"]: r for r in rows}
+    assert by["s_coarse"]["tip_amplitude_m_error_percent"] == pytest.approx(100 * (0.10 / 0.11 - 1))
+    assert "tip_amplitude_m_error_percent" not in by["s_fine"]  # its own reference
