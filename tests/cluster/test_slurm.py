@@ -140,6 +140,29 @@ def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
     assert any("exceeded memory limit" in p.read_text() for p in logs), logs
 
 
+@pytest.mark.slow  # 3.4 min (SLURM's shortest limit is 1 min): beside CI, not in it
+def test_a_job_over_its_runtime_is_reported_with_slurms_reason(slurm, tmp_path):
+    """The coupled job given 1 minute for a run of several (a settle test it cannot pass, 30 s
+    simulated): SLURM ends it at its time limit, and the workflow stops naming the failed
+    job and SLURM's TIMEOUT state, with SLURM's own reason in the job's log."""
+    env, _ = slurm
+    proc = subprocess.run(
+        [*_STUDY, "--retries", "0", "--set-resources", "fsi:runtime=1", "--until", "fsi",
+         "--config", "set={time.settle.rtol: 1.0e-9, time.end: 30.0}"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )  # fmt: skip
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert re.search(r"Error in rule fsi", out), out[-3000:]
+    assert re.search(r"SLURM status is: 'TIMEOUT'", out), out[-3000:]
+    logs = list((tmp_path / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
+    assert any("DUE TO TIME LIMIT" in p.read_text() for p in logs), logs
+
+
 def test_after_the_workflow_is_killed_the_same_command_resumes_the_coupled_run(slurm, tmp_path):
     """SIGKILL snakemake while its coupled job runs (a checkpoint written), cancel what it
     left queued, unlock: the same command runs the job again (with rerun-incomplete in the
