@@ -17,7 +17,7 @@ from .optimum import exact_optimum
 from .params import CircuitConstants
 from .periodic import limit_cycle_spectrum, mean_power
 from .record import PsiRecord
-from .segments import best_segments, pair_power_matrix
+from .segments import best_segments, pair_power_matrix, tail_matrix
 from .wiring import WIRINGS, design_power
 
 __all__ = ["power_criterion", "condition_designs", "pick_design"]
@@ -95,9 +95,10 @@ def condition_designs(
         ))  # fmt: skip
     iC, jC = power_criterion(x, _amplitudes(rec, spec.period))
     rows.append(_single_row("power criterion", x, iC, jC, Rm[iC, jC], P[iC, jC], P_opt))
+    tail = tail_matrix(spec, x)  # one for every N and wiring
     for N in segments:
         for wiring, d in best_segments(
-            spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm)
+            spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm), tail=tail
         ).items():
             rows.append({
                 "design": "segmented", "segments": d.segments, "wiring": wiring,

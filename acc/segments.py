@@ -22,7 +22,14 @@ import numpy as np
 from .periodic import LimitCycleSpectrum, best_load
 from .wiring import WIRINGS, combine, design_power
 
-__all__ = ["SegmentedDesign", "pair_power_matrix", "best_separate", "best_wired", "best_segments"]
+__all__ = [
+    "SegmentedDesign",
+    "pair_power_matrix",
+    "tail_matrix",
+    "best_separate",
+    "best_wired",
+    "best_segments",
+]
 
 
 @dataclass(frozen=True)
@@ -180,7 +187,7 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds, tail):
     return sorted(found), max(bound, 0.0)
 
 
-def _tail_matrix(spec: LimitCycleSpectrum, x: np.ndarray) -> np.ndarray:
+def tail_matrix(spec: LimitCycleSpectrum, x: np.ndarray) -> np.ndarray:
     """What the periods' spread and the higher harmonics can add to a single-load design,
     pair by pair (per unit ``theta^2 w / c``, each harmonic at its own best load): ``(n,
     n)``, 0 off the upper triangle. The same for every wiring and number of segments."""
@@ -219,7 +226,7 @@ def best_wired(
     = k / 2``), bounded segment by segment by Cauchy-Schwarz (:mod:`acc.wiring`) and
     summed exactly by :func:`best_separate`.
 
-    ``tail``: :func:`_tail_matrix` of this spectrum, when already computed.
+    ``tail``: :func:`tail_matrix` of this spectrum, when already computed.
 
     Returns ``(ends (2 m,), polarities (m,), R, power, upper_bound)``.
     """
@@ -236,7 +243,7 @@ def best_wired(
     slope = float(np.max(np.abs(np.diff(Zbar)) / np.diff(x)))
     tv = float(np.sum(np.abs(np.diff(Zbar))))
     lo = V1 / tv if wiring == "parallel" else V1 / (N * slope)
-    T = _tail_matrix(spec, x) if tail is None else tail
+    T = tail_matrix(spec, x) if tail is None else tail
     cands, joint = _phase_search(
         Zbar, x, int(N), gap, wiring, np.arange(phases) * np.pi / phases, ratio, (lo, slope), T
     )
@@ -275,6 +282,7 @@ def best_segments(
     *,
     min_gap: float = 0.0,
     pair_power: tuple[np.ndarray, np.ndarray] | None = None,
+    tail: np.ndarray | None = None,
 ) -> dict[str, SegmentedDesign]:
     """The best ``N``-segment design of each wiring: ``{wiring: SegmentedDesign}``.
 
@@ -291,6 +299,9 @@ def best_segments(
         Least distance between neighbouring segments.
     pair_power : (P, R), optional
         :func:`pair_power_matrix` of this spectrum, when already computed.
+    tail : array, optional
+        :func:`tail_matrix` of this spectrum, when already computed (it does not depend
+        on ``N`` or the wiring).
     """
     x = np.asarray(x, dtype=float)
     gap = _gap_stations(x, min_gap)
@@ -309,7 +320,7 @@ def best_segments(
             value,
         )  # fmt: skip
     }
-    tail = _tail_matrix(spec, x)  # shared by both wirings
+    tail = tail_matrix(spec, x) if tail is None else tail  # shared by both wirings
     for wiring in WIRINGS[1:]:
         ends, s, R, power, bound = best_wired(spec, x, c, theta, N, wiring, gap, tail=tail)
         out[wiring] = SegmentedDesign(
