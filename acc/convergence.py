@@ -19,7 +19,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["LEVELS", "RATIO", "QUANTITIES", "LABELS", "run_kind", "richardson",
+__all__ = [
+    "merged","LEVELS", "RATIO", "QUANTITIES", "LABELS", "run_kind", "richardson",
            "references", "with_errors", "table"]  # fmt: skip
 
 #: mesh levels in order; each has twice the cells of the one before (sqrt 2 a direction)
@@ -161,3 +162,18 @@ def table(rows: list[dict]) -> str:
               "Richardson value where named); a step or lever: the change against the run it "
               "was changed from."]  # fmt: skip
     return "\n".join(lines)
+
+
+#: keys :func:`with_errors` derives from the rows (computed anew for every table)
+DERIVED = ("_error_percent", "_change_percent", "_vs_finest_percent", "_shift_mm")
+
+
+def merged(runs: list[dict], earlier: list[dict], key: str = "condition") -> list[dict]:
+    """The rows measured now and those of an earlier record that were not run again,
+    sorted by ``key``: a study that reruns some runs keeps the others' measurements.
+    The earlier rows lose their derived errors (:data:`DERIVED`, ``compared_with``):
+    :func:`with_errors` computes them anew over the union."""
+    names = {r[key] for r in runs}
+    kept = [{k: v for k, v in r.items() if not k.endswith(DERIVED) and k != "compared_with"}
+            for r in earlier if r[key] not in names]  # fmt: skip
+    return sorted([*runs, *kept], key=lambda r: str(r[key]))

@@ -24,7 +24,7 @@ from pathlib import Path
 from rows import write_rows
 from study_cost import condition_row
 
-from acc.convergence import LABELS, run_kind, table, with_errors
+from acc.convergence import LABELS, merged, run_kind, table, with_errors
 
 NAME = re.compile(r"^(?P<branch>[a-z])_(?P<rest>.+)$")
 
@@ -85,6 +85,7 @@ def two_way_rows(study_dir: Path) -> list[dict]:
             "x2_m": rng["x2_m"], "two_way_V": lco["voltage_peak_V"], "one_way_V": one_v,
             "two_way_over_one_way_percent": 100.0 * (lco["voltage_peak_V"] / one_v - 1.0),
             "settled": s.get("stopped") == "limit cycle", "wall_s": s.get("seconds"),
+            "range_id": f"{cond}/{study}/{name}",
         })  # fmt: skip
     return rows
 
@@ -137,17 +138,36 @@ def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None
     plt.close(fig)
 
 
+def _earlier(path: str) -> list[dict]:
+    """The rows of an earlier record ([] when there is none)."""
+    p = Path(path)
+    if not p.exists():
+        return []
+    rows = json.loads(p.read_text())
+    for r in rows:  # two-way rows are named by condition, study and range
+        if "range" in r and "study" in r:
+            r.setdefault("range_id", f"{r['condition']}/{r['study']}/{r['range']}")
+    return rows
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("study_dir", type=Path, help="results/accuracy")
     ap.add_argument("--out", required=True, help="output path without extension")
     ap.add_argument("--mesh", action="store_true", help="checkMesh every written time")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep the runs of the records at --out that study_dir does not "
+                         "hold (a rerun of some runs on a new machine)")  # fmt: skip
     args = ap.parse_args(argv)
-    rows, refs = with_errors(run_rows(args.study_dir, args.mesh))
+    runs, two_way = run_rows(args.study_dir, args.mesh), two_way_rows(args.study_dir)
+    if args.keep:
+        runs = merged(runs, _earlier(f"{args.out}_runs.json"))
+        two_way = merged(two_way, _earlier(f"{args.out}_two_way.json"), key="range_id")
+    rows, refs = with_errors(runs)
     if not rows:
         ap.exit(1, f"{args.study_dir}: no finished accuracy run (no <branch>_<run>/fsi)\n")
     write_rows(f"{args.out}_runs", rows)
-    write_rows(f"{args.out}_two_way", two_way_rows(args.study_dir))
+    write_rows(f"{args.out}_two_way", two_way)
     Path(f"{args.out}_references.json").write_text(json.dumps(refs, indent=1) + "\n")
     Path(f"{args.out}_runs.md").write_text(table(rows) + "\n")
     pareto_figure(rows, Path(f"{args.out}_pareto.png"))

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from acc.convergence import RATIO, richardson, run_kind, table, with_errors
+from acc.convergence import RATIO, merged, richardson, run_kind, table, with_errors
 
 H = [1.0, 1 / RATIO, 1 / RATIO**2, 1 / RATIO**3]  # coarse, medium, fine, finer
 
@@ -74,3 +74,17 @@ def test_without_a_clean_order_the_finest_run_is_the_reference():
     by = {r["condition"]: r for r in rows}
     assert by["s_coarse"]["tip_amplitude_m_error_percent"] == pytest.approx(100 * (0.10 / 0.11 - 1))
     assert "tip_amplitude_m_error_percent" not in by["s_fine"]  # its own reference
+
+
+def test_a_rerun_keeps_the_runs_it_did_not_repeat():
+    """Two runs measured earlier, one of them run again: the new one replaces it, the
+    other stays without its stale error (recomputed over the union)."""
+    earlier = [_row("f_coarse", "coarse", "level", 0.07, tip_amplitude_m_error_percent=-9.0),
+               _row("f_fine", "fine", "level", 0.08)]  # fmt: skip
+    again = [_row("f_fine", "fine", "level", 0.081)]
+    rows = merged(again, earlier)
+    assert [r["condition"] for r in rows] == ["f_coarse", "f_fine"]
+    assert rows[1]["tip_amplitude_m"] == 0.081
+    assert "tip_amplitude_m_error_percent" not in rows[0]
+    rows, _ = with_errors(rows)
+    assert rows[0]["tip_amplitude_m_error_percent"] == pytest.approx(100 * (0.07 / 0.081 - 1))
