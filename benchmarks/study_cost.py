@@ -74,6 +74,11 @@ def run_row(run: Path, mesh: bool = False) -> dict | None:
     state = summary.get("stopped", "running or interrupted")
     if not done and stopped.exists():
         state = "stopped: " + json.loads(stopped.read_text())["cause"]
+    unsettled = run / "unsettled.json"
+    outcome = summary.get("outcome")
+    if not done and unsettled.exists():  # its cap ended it first; its history kept
+        kept = json.loads(unsettled.read_text())
+        state, outcome = "not settled: " + kept["reason"], kept.get("outcome")
     row = {
         "run": run.name,
         "state": state,
@@ -99,6 +104,9 @@ def run_row(run: Path, mesh: bool = False) -> dict | None:
                    voltage_peak_V=lco.get("voltage_peak_V"),
                    periods_simulated=round(row["simulated_s"] * lco["frequency_hz"], 1),
                    lco_start_s=lco["start_s"], steady_periods=lco["steady_periods"])  # fmt: skip
+    if outcome:  # no flutter, or a cap's end: how the motion was changing
+        row.update(outcome=outcome["kind"], outcome_rate_per_s=outcome.get("rate_per_s"),
+                   outcome_change_per_period=outcome.get("change_per_period"))  # fmt: skip
     if "short_wave_rotation" in summary:
         row["short_wave_rotation_max_rad"] = summary["short_wave_rotation"]["max_rad"]
     if mesh and (run / "fluid").is_dir():
