@@ -251,6 +251,26 @@ def accuracy_linear() -> str:
     )
 
 
+def outcomes_study() -> str:
+    """The three ends of a condition through one study (config/outcomes.yaml)."""
+    rows = _load("outcomes_study.json")
+    body = []
+    for r in rows:
+        end = r["state"].split(":")[0]
+        how = "-"
+        if r.get("tip_amplitude_m") is not None:
+            how = (f"limit cycle: {r['frequency_hz']:.2f} Hz, tip {r['tip_amplitude_m']:.4f} m, "
+                   f"{r['voltage_peak_V']:.1f} V at full coverage")  # fmt: skip
+        elif r.get("outcome"):
+            how = (f"{r['outcome']}, {100 * r['outcome_change_per_period']:+.1f} % a period "
+                   f"({r['outcome_rate_per_s']:+.2f} 1/s)")  # fmt: skip
+        body.append([r["condition"], end, f"{r['simulated_to_s']:.2f}", how, r["steps"],
+                     r["unconverged_steps"], f"{r['wall_of_steps_s'] / 60:.1f}"])  # fmt: skip
+    head = ["condition", "end", "t (s)", "motion at the end", "steps", "unconverged",
+            "steps' wall (min)"]  # fmt: skip
+    return _md_table(head, body)
+
+
 def outcome_v6() -> str:
     r = _load("outcome_v6p0.json")
     o = r["outcome"]
@@ -373,6 +393,7 @@ BLOCKS = {
     "static_motion": static_motion,
     "accuracy_linear": accuracy_linear,
     "outcome_v6": outcome_v6,
+    "outcomes_study": outcomes_study,
     "accuracy_two_way": accuracy_two_way,
     "accuracy_summary": accuracy_summary,
     "accuracy_table": accuracy_table,

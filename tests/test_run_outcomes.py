@@ -98,6 +98,40 @@ def test_the_incomplete_report_links_the_history_of_a_run_that_did_not_settle(tm
     assert "(flag/v8p5/fsi/unsettled.png)" in said and "(flag/v8p5/fsi/unsettled.npz)" in said
 
 
+def test_the_incomplete_report_tables_the_finished_conditions_no_flutter_as_zero(tmp_path):
+    """A study whose gather did not run (one condition not settled): the report still
+    tables the condition that finished, a flag that does not flutter as zero volts with
+    its decay rate, and links the unsettled one's history."""
+    study = tmp_path / "results/flag"
+    cond = study / "v6"
+    (cond / "acc/tip").mkdir(parents=True)
+    (cond / "fsi").mkdir()
+    (cond / "fsi/summary.json").write_text(
+        json.dumps({"stopped": "no flutter", "outcome": {"kind": "decaying", "rate_per_s": -4.54}})
+    )
+    (cond / "acc/tip/choice_tip.json").write_text(
+        json.dumps({"study": "tip", "no_flutter": True, "chosen": None})
+    )
+    (cond / "acc/tip/ranking_tip.csv").write_text("kind,x1_m,x2_m,peak_voltage_V\n")
+    (cond / "designs.json").write_text(json.dumps({"outcome": "no flutter", "designs": []}))
+    (study / "v8p5/fsi").mkdir(parents=True)
+    (study / "v8p5/fsi/unsettled.json").write_text(json.dumps({
+        "reason": "not settled by time.span (1.6 s): growing", "figure": "unsettled.png",
+        "npz": "unsettled.npz"}))  # fmt: skip
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "workflow/scripts/report_md.py"), "--results",
+         str(tmp_path / "results"), "--name", "flag", "--studies", "tip", "--conditions",
+         "v6", "v8p5", "--kinds", "fsi", "fsi", "--logs", str(tmp_path / "logs"),
+         "--incomplete"], capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    text = (tmp_path / "results/report.incomplete.md").read_text()
+    assert "1 of 2 conditions complete. Failed or missing: v8p5." in text
+    row = next(ln for ln in text.splitlines() if ln.startswith("| v6 | - | 0.000 |"))
+    assert "no flutter (decay -4.54 1/s)" in row and "| 0 |" in row
+    assert "| v6 | - | no flutter | no flutter | 0 |" in text  # the design table
+    assert "(flag/v8p5/fsi/unsettled.png)" in text
+
+
 @pytest.mark.parametrize(
     "span, stopped, named",
     [(None, "time.end", "time.end = 10 s"), (1.6, "time.span", "time.span = 1.6 s")],

@@ -81,7 +81,10 @@ def voltage_figure(rec, summary, choices, path):
         ax.plot(t[k], y[k], lw=1.2, label=label)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("voltage (V)")
-    ax.set_title("one-way voltage over the last three periods")
+    outcome = summary.get("outcome") if summary.get("stopped") == "no flutter" else None
+    ax.set_title("one-way voltage over the last three periods"
+                 + (f": no flutter\n{outcome['reason']}" if outcome else ""),
+                 fontsize=10 if outcome else None)  # fmt: skip
     ax.legend(fontsize=7, ncol=2)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -210,8 +210,9 @@ def design_section(study_dir, name, conditions):
     body = []
     for c, d in found.items():
         rows = d["designs"]
-        if not rows:
-            body.append([c] + ["-"] * 11)
+        if not rows:  # a flag that does not flutter harvests nothing, whatever the design
+            said = d.get("outcome") or "no design"
+            body.append([c, "-", said, said, "0" if said == "no flutter" else "-"] + ["-"] * 6)
             continue
         po = pick_design(rows, "power optimum")
         vo = pick_design(rows, "voltage optimum")
@@ -299,8 +300,17 @@ def main():
         path = study_dir / f"summary_{study}.csv"
         rows = read_csv(path) if path.exists() else None
         L += [f"## Study `{study}`", ""]
+        if rows is None and done:
+            # the gather did not run (a condition failed): the same rows, of the
+            # conditions that finished, from their own records
+            from gather import summary_rows
+
+            rows = summary_rows(done, dict(zip(args.conditions, args.kinds, strict=True)),
+                                study, study_dir)  # fmt: skip
+            L += ["The study's gather did not run (see the failed conditions below); the "
+                  "conditions that finished, from their own records:", ""]  # fmt: skip
         if rows is None:
-            L += ["(no summary: the study's gather did not run; see the failures below)", ""]
+            L += ["(no summary: no condition finished; see the failures below)", ""]
         else:
             two = any(r.get("acc_two_way_V") for r in rows)
             head = [
