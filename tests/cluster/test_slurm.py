@@ -119,48 +119,34 @@ def test_a_cancelled_coupled_job_is_resubmitted_and_resumes_from_its_checkpoint(
     assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
 
 
-def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
-    """The coupled job given 50 MB (it needs about 250): SLURM kills it, and the workflow
-    stops naming the failed job and SLURM's state, with SLURM's own reason in the job's
-    log."""
-    env, _ = slurm
+def _fails_on_the_scheduler(env, folder, options, state, reason):
+    """The coupled job alone with ``options``, not retried: the workflow stops naming the
+    failed job and SLURM's ``state`` (a regex), and SLURM's ``reason`` is in its log."""
     proc = subprocess.run(
-        [*_STUDY, "--retries", "0", "--set-resources", "fsi:mem_mb=50", "--until", "fsi"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
-    )
-    out = proc.stdout + proc.stderr
-    assert proc.returncode != 0
-    assert re.search(r"Error in rule fsi", out), out[-3000:]
-    assert re.search(r"SLURM status is: '(FAILED|OUT_OF_MEMORY)'", out), out[-3000:]
-    logs = list((tmp_path / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
-    assert any("exceeded memory limit" in p.read_text() for p in logs), logs
-
-
-@pytest.mark.slow  # 3.4 min (SLURM's shortest limit is 1 min): beside CI, not in it
-def test_a_job_over_its_runtime_is_reported_with_slurms_reason(slurm, tmp_path):
-    """The coupled job given 1 minute for a run of several (a settle test it cannot pass, 30 s
-    simulated): SLURM ends it at its time limit, and the workflow stops naming the failed
-    job and SLURM's TIMEOUT state, with SLURM's own reason in the job's log."""
-    env, _ = slurm
-    proc = subprocess.run(
-        [*_STUDY, "--retries", "0", "--set-resources", "fsi:runtime=1", "--until", "fsi",
-         "--config", "set={time.settle.rtol: 1.0e-9, time.end: 30.0}"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=900,
+        [*_STUDY, "--retries", "0", "--until", "fsi", *options],
+        cwd=folder, capture_output=True, text=True, env=env, timeout=900,
     )  # fmt: skip
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert re.search(r"Error in rule fsi", out), out[-3000:]
-    assert re.search(r"SLURM status is: 'TIMEOUT'", out), out[-3000:]
-    logs = list((tmp_path / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
-    assert any("DUE TO TIME LIMIT" in p.read_text() for p in logs), logs
+    assert re.search(rf"SLURM status is: '({state})'", out), out[-3000:]
+    logs = list((folder / ".snakemake/slurm_logs/rule_fsi").rglob("*.log"))
+    assert any(reason in p.read_text() for p in logs), logs
+
+
+def test_a_job_over_its_memory_is_reported_with_slurms_reason(slurm, tmp_path):
+    """The coupled job given 50 MB (it needs about 250): SLURM kills it."""
+    _fails_on_the_scheduler(slurm[0], tmp_path, ["--set-resources", "fsi:mem_mb=50"],
+                            "FAILED|OUT_OF_MEMORY", "exceeded memory limit")  # fmt: skip
+
+
+@pytest.mark.slow  # 3.4 min (SLURM's shortest limit is 1 min): beside CI, not in it
+def test_a_job_over_its_runtime_is_reported_with_slurms_reason(slurm, tmp_path):
+    """The coupled job given 1 minute for a run of several (a settle test it cannot
+    pass, 30 s simulated): SLURM ends it at its time limit."""
+    options = ["--set-resources", "fsi:runtime=1",
+               "--config", "set={time.settle.rtol: 1.0e-9, time.end: 30.0}"]  # fmt: skip
+    _fails_on_the_scheduler(slurm[0], tmp_path, options, "TIMEOUT", "DUE TO TIME LIMIT")
 
 
 def test_after_the_workflow_is_killed_the_same_command_resumes_the_coupled_run(slurm, tmp_path):
