@@ -20,6 +20,8 @@ from __future__ import annotations
 import math
 
 __all__ = [
+    "level_rule",
+    "level_rule_text",
     "merged","LEVELS", "RATIO", "QUANTITIES", "LABELS", "run_kind", "richardson",
            "references", "with_errors", "table"]  # fmt: skip
 
@@ -177,3 +179,67 @@ def merged(runs: list[dict], earlier: list[dict], key: str = "condition") -> lis
     kept = [{k: v for k, v in r.items() if not k.endswith(DERIVED) and k != "compared_with"}
             for r in earlier if r[key] not in names]  # fmt: skip
     return sorted([*runs, *kept], key=lambda r: str(r[key]))
+
+
+#: the voltages the level rule judges, and the ACC ranges' studies
+RULE_VOLTAGES = ("voltage_peak_V", "tip_acc_V", "length_acc_V")
+RULE_STUDIES = ("tip", "length")
+
+
+def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
+    """The default level by the accuracy study's rule: the cheapest mesh level whose ACC
+    ranges equal the finest level's within ``range_mm`` in every study and branch, and
+    whose voltages are within ``voltage_percent`` of the reference (the finest level or
+    the Richardson value) in every branch. ``rows``: :func:`with_errors`' output.
+
+    Returns ``(chosen, verdicts)``: the level's name or None when no level run meets the
+    rule, and per level (coarsest first, only levels run on every branch) ``level``,
+    ``meets``, ``worst_voltage_error_percent``, ``worst_range_shift_mm`` and ``fails``
+    (what breaks the rule, one string a breach). A level that is its own reference has
+    no error: it meets the voltage part by construction, which is why the verdicts name
+    the reference."""
+    branches = sorted({r["branch"] for r in rows})
+    by = {(r["branch"], r["level"]): r for r in rows if r["kind"] == "level"}
+    verdicts, chosen = [], None
+    for level in LEVELS:
+        runs = [by.get((b, level)) for b in branches]
+        if not runs or any(r is None for r in runs):
+            continue
+        fails, worst_v, worst_mm = [], 0.0, 0.0
+        for r in runs:
+            for q in RULE_VOLTAGES:
+                e = r.get(f"{q}_error_percent")
+                if e is None:
+                    continue
+                worst_v = max(worst_v, abs(e))
+                if abs(e) > voltage_percent:
+                    fails.append(f"{r['condition']} {LABELS[q]} {e:+.1f} %")
+            for study in RULE_STUDIES:
+                mm = r.get(f"{study}_acc_shift_mm")
+                if mm is None:
+                    continue
+                worst_mm = max(worst_mm, mm)
+                if mm > range_mm + 1e-9:
+                    fails.append(f"{r['condition']} {study} ACC range moved {mm:.0f} mm")
+        verdicts.append({"level": level, "meets": not fails, "fails": fails,
+                         "worst_voltage_error_percent": worst_v,
+                         "worst_range_shift_mm": worst_mm})  # fmt: skip
+        if not fails and chosen is None:
+            chosen = level
+    return chosen, verdicts
+
+
+def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
+    """:func:`level_rule` in one paragraph (the report's and the docs' words)."""
+    chosen, verdicts = level_rule(rows, range_mm, voltage_percent)
+    head = (f"The default-level rule (the ACC ranges within {range_mm:g} mm of the finest "
+            f"level's in both studies, the voltages within {voltage_percent:g} % of the "
+            "reference, on every branch): ")  # fmt: skip
+    verdict = (f"`{chosen}` is the cheapest level that meets it" if chosen
+               else "no level run meets it")  # fmt: skip
+    per = "; ".join(
+        f"{v['level']}: ACC ranges within {v['worst_range_shift_mm']:.0f} mm, voltages up to "
+        f"{v['worst_voltage_error_percent']:.1f} % off"
+        for v in verdicts
+    )
+    return head + verdict + (f" ({per})." if per else ".")

@@ -158,6 +158,13 @@ def accuracy_table() -> str:
     return table(_load("accuracy_runs.json"))
 
 
+def level_rule() -> str:
+    """The default level by the accuracy study's rule (acc.convergence.level_rule)."""
+    from acc.convergence import level_rule_text
+
+    return level_rule_text(_load("accuracy_runs.json"))
+
+
 def accuracy_summary() -> str:
     rows = {r["condition"]: r for r in _load("accuracy_runs.json")}
     refs = _load("accuracy_references.json")
@@ -396,6 +403,7 @@ BLOCKS = {
     "outcomes_study": outcomes_study,
     "accuracy_two_way": accuracy_two_way,
     "accuracy_summary": accuracy_summary,
+    "level_rule": level_rule,
     "accuracy_table": accuracy_table,
     "step_end": step_end,
     "study_rankings": study_rankings,

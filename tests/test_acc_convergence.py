@@ -6,7 +6,15 @@ import math
 
 import pytest
 
-from acc.convergence import RATIO, merged, richardson, run_kind, table, with_errors
+from acc.convergence import (
+    RATIO,
+    level_rule,
+    merged,
+    richardson,
+    run_kind,
+    table,
+    with_errors,
+)
 
 H = [1.0, 1 / RATIO, 1 / RATIO**2, 1 / RATIO**3]  # coarse, medium, fine, finer
 
@@ -88,3 +96,28 @@ def test_a_rerun_keeps_the_runs_it_did_not_repeat():
     assert "tip_amplitude_m_error_percent" not in rows[0]
     rows, _ = with_errors(rows)
     assert rows[0]["tip_amplitude_m_error_percent"] == pytest.approx(100 * (0.07 / 0.081 - 1))
+
+
+def test_the_level_rule_picks_the_cheapest_level_that_meets_both_parts():
+    """Voltages -5, -2.5, -1 % (coarse, medium, fine) on two branches: medium is the
+    cheapest within 3 %; an ACC range 10 mm off on medium moves the choice to fine; a
+    voltage 4 % off on every level leaves no level."""
+
+    def rows(errors, shift_medium=0.0):
+        out = []
+        for b in ("f", "s"):
+            for lvl, e in zip(("coarse", "medium", "fine"), errors, strict=True):
+                shift = shift_medium if lvl == "medium" else 0.0
+                out.append(_row(f"{b}_{lvl}", lvl, "level", 0.1, tip_acc_V_error_percent=e,
+                                tip_acc_shift_mm=shift, length_acc_shift_mm=0.0))  # fmt: skip
+        return out
+
+    chosen, verdicts = level_rule(rows((-5.0, -2.5, -1.0)))
+    assert chosen == "medium"
+    assert [v["meets"] for v in verdicts] == [False, True, True]
+    assert verdicts[0]["fails"] == ["f_coarse ACC-range voltage (tip study) -5.0 %",
+                                    "s_coarse ACC-range voltage (tip study) -5.0 %"]  # fmt: skip
+    assert level_rule(rows((-5.0, -2.5, -1.0), shift_medium=10.0))[0] == "fine"
+    assert level_rule(rows((-5.0, -2.5, -1.0), shift_medium=5.0))[0] == "medium"  # one step
+    chosen, verdicts = level_rule(rows((-6.0, -5.0, -4.0)))
+    assert chosen is None and verdicts[-1]["worst_voltage_error_percent"] == 4.0

@@ -13,6 +13,7 @@ import csv
 import json
 from pathlib import Path
 
+from acc.convergence import level_rule_text
 from acc.designs import pick_design
 from peh_io import write_bytes, write_text
 
@@ -91,6 +92,7 @@ def accuracy_section(accuracy, record, results, level):
         L += [f"Expected error of this study's level (`{level}`), from the accuracy study "
               "(`config/accuracy.yaml`) against its reference level: "
               + ("; ".join(errs) if errs else "not measured yet") + ".", ""]  # fmt: skip
+        L += [level_rule_text(accuracy), ""]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
         L += [f"![accuracy against cost]({figure.name})", "",
