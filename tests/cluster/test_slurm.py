@@ -119,6 +119,43 @@ def test_a_cancelled_coupled_job_is_resubmitted_and_resumes_from_its_checkpoint(
     assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
 
 
+@pytest.mark.slow  # two coupled jobs on the one-node cluster: beside CI, not in it
+def test_a_decomposed_run_under_slurm_resumes_on_another_rank_count(slurm, tmp_path):
+    """The coupled job on 2 MPI ranks (the profile's documented pair: set-threads fsi=2
+    and cpus_per_task=2), cancelled after its first checkpoint, then the same study with
+    the job on 1 rank: it resumes from that checkpoint, serially, and settles on the
+    local run's limit cycle."""
+    env, _ = slurm
+    until = [*_STUDY, "--until", "fsi", "--retries", "0"]
+    run_dir = tmp_path / "results/smoke/slow/fsi"
+    two = ["--set-threads", "fsi=2", "--set-resources", "fsi:cpus_per_task=2"]
+    with open(tmp_path / "first.log", "w") as log:
+        first = subprocess.Popen([*until, *two], cwd=tmp_path, stdout=log,
+                                 stderr=subprocess.STDOUT, env=env)  # fmt: skip
+        try:
+            _wait(lambda: any((run_dir / "checkpoints").glob("*.npz")), 900,
+                  "the 2-rank run's first checkpoint")  # fmt: skip
+            text = (tmp_path / "first.log").read_text()
+            job = re.findall(r"rule fsi:.*?submitted with SLURM jobid (\d+)", text, re.S)[0]
+            assert (run_dir / "fluid/processor1").is_dir()  # decomposed: two ranks
+            subprocess.run(["scancel", job], env=env, check=True)
+            assert first.wait(timeout=600) != 0
+        finally:
+            if first.poll() is None:
+                first.kill()
+    jobs = {j["JobID"]: j for j in _completions(env)}
+    assert jobs[job]["State"] == "CANCELLED" and jobs[job]["AllocCPUS"] == "2"
+    again = subprocess.run([*until, "--set-threads", "fsi=1"], cwd=tmp_path,
+                           capture_output=True, text=True, env=env, timeout=1800)  # fmt: skip
+    assert again.returncode == 0, again.stderr[-4000:]
+    log = (tmp_path / "logs/smoke/slow/fsi.log").read_text()
+    assert "resuming from t = " in log, log[:2000]
+    fsi = json.loads((run_dir / "summary.json").read_text())
+    assert fsi["resumed_from"] is not None and fsi["resumed_from"] > 0
+    assert fsi["lco"]["frequency_hz"] == pytest.approx(4.0, rel=0.01)
+    assert not (run_dir / "fluid/processor1").exists()  # brought back for the serial run
+
+
 def _fails_on_the_scheduler(env, folder, options, state, reason):
     """The coupled job alone with ``options``, not retried: the workflow stops naming the
     failed job and SLURM's ``state`` (a regex), and SLURM's ``reason`` is in its log."""

@@ -2,7 +2,8 @@
 #   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
 # One job per coupled run, one core each (pimpleFoam serial); to run pimpleFoam on N MPI
 # ranks in a job, give the rule N threads and cores: set-threads {fsi: N} and
-# cpus_per_task: N under its set-resources. Set slurm_account / slurm_partition for your
+# cpus_per_task: N under its set-resources (tests/cluster/test_slurm.py runs a 2-rank job,
+# cancels it and resumes it on 1 rank). Set slurm_account / slurm_partition for your
 # site.
 executor: slurm
 # job states from squeue: sacct needs the site's accounting database (slurmdbd); squeue
