@@ -126,6 +126,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("benchmark", choices=sorted(PUBLISHED))
     ap.add_argument("runs", nargs="+", type=Path, help="fsi output directories, coarse first")
     ap.add_argument("--out", type=Path, required=True, help="output path without suffix")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep the runs of the record at --out that are not given (runs "
+                         "of earlier machines; the figure draws the given runs only)")  # fmt: skip
     args = ap.parse_args(argv)
     for run in args.runs:
         missing = [n for n in ("summary.json", "scene.json", "coupling.csv", "beam.npz")
@@ -134,6 +137,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{run}: no {', '.join(missing)}; is the run finished?", file=sys.stderr)
             return 2
     rows = [run_figures(run, args.benchmark) for run in args.runs]
+    earlier = args.out.with_suffix(".json")
+    if args.keep and earlier.exists():
+        given = {r["run"] for r in rows}
+        rows = [r for r in json.loads(earlier.read_text())["runs"] if r["run"] not in given] + rows
     result = {"benchmark": args.benchmark, "published": PUBLISHED[args.benchmark], "runs": rows}
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_json(args.out.with_suffix(".json"), result)
