@@ -136,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
         if missing:
             print(f"{run}: no {', '.join(missing)}; is the run finished?", file=sys.stderr)
             return 2
-    rows = [run_figures(run, args.benchmark) for run in args.runs]
+    rows = new = [run_figures(run, args.benchmark) for run in args.runs]
     earlier = args.out.with_suffix(".json")
     if args.keep and earlier.exists():
         given = {r["run"] for r in rows}
@@ -150,7 +150,7 @@ def main(argv: list[str] | None = None) -> int:
     w.writeheader()
     w.writerows(rows)
     write_text(args.out.with_suffix(".csv"), buf.getvalue())
-    figure(args.runs, rows, args.benchmark, args.out.with_suffix(".png"))
+    figure(args.runs, new, args.benchmark, args.out.with_suffix(".png"))
     print(json.dumps(result, indent=2))
     return 0
 
