@@ -20,10 +20,19 @@ from __future__ import annotations
 import math
 
 __all__ = [
+    "LEVELS",
+    "RATIO",
+    "QUANTITIES",
+    "LABELS",
+    "run_kind",
+    "richardson",
+    "references",
+    "with_errors",
+    "table",
+    "merged",
     "level_rule",
     "level_rule_text",
-    "merged","LEVELS", "RATIO", "QUANTITIES", "LABELS", "run_kind", "richardson",
-           "references", "with_errors", "table"]  # fmt: skip
+]
 
 #: mesh levels in order; each has twice the cells of the one before (sqrt 2 a direction)
 LEVELS = ("coarse", "medium", "fine", "finer", "finest")
@@ -98,6 +107,12 @@ def references(rows: list[dict]) -> dict:
 def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
     refs = references(rows)
     by_name = {r["condition"]: r for r in rows}
+    finest_of = {}  # per branch: its finest level run
+    for x in rows:
+        if x["kind"] == "level":
+            f = finest_of.get(x["branch"])
+            if f is None or LEVELS.index(x["level"]) > LEVELS.index(f["level"]):
+                finest_of[x["branch"]] = x
     for r in rows:
         base = None
         if r["kind"] == "warm":  # against the same level from rest
@@ -118,8 +133,7 @@ def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
                 r[f"{q}_error_percent"] = 100.0 * (r[q] / ref["value"] - 1.0)
             if base is not None and base.get(q) is not None:
                 r[f"{q}_change_percent"] = 100.0 * (r[q] / base[q] - 1.0)
-        finest = [x for x in rows if x["branch"] == r["branch"] and x["kind"] == "level"]
-        finest = max(finest, key=lambda x: LEVELS.index(x["level"])) if finest else None
+        finest = finest_of.get(r["branch"])
         if finest is not None and finest is not r:  # beside the reference: the finest run
             for q in QUANTITIES:
                 if r.get(q) is not None and finest.get(q):
