@@ -108,6 +108,12 @@ CANDIDATES: dict[str, dict] = {
     # our own (openfoam_cases.foam_lib): thin-plate-spline RBF from the beam's and the fixed
     # walls' points, chosen by the scene (fluid.mesh_motion: rbf)
     "rbf": {"solver": "rbfBeamDisplacement", "scene": {"mesh_motion": "rbf"}, "diffusivity": []},
+    # without the rotation layer and the sliding walls: the surface displacement alone
+    "rbf_plain": {
+        "solver": "rbfBeamDisplacement",
+        "scene": {"mesh_motion": "rbf", "rbf_layer": 0.0, "rbf_sliding_walls": False},
+        "diffusivity": [],
+    },
     "laplacian_rel0.02": {
         "solver": "displacementLaplacian",
         "rel_tol": 0.02,

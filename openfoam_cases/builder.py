@@ -314,7 +314,16 @@ def build_case(
         )
         depth = geometry.mesh.depth
         axis = LumpedAxis(tuple(beam.clamp), beam.direction, 0.5 * depth)
-        write_coupling(tmp, geometry.beam_patches, axis, s, fluid.density, fluid.mesh_motion)
+        write_coupling(
+            tmp,
+            geometry.beam_patches,
+            axis,
+            s,
+            fluid.density,
+            fluid.mesh_motion,
+            rbf_layer=fluid.rbf_layer * beam.length,
+            rbf_sliding=fluid.rbf_sliding_walls,
+        )
         say("checkMesh")
         report = check_mesh(tmp)
         say(report.summary())

@@ -7,9 +7,11 @@ function object and comms directory, and install it the same way.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from foamlib import FoamFieldFile, FoamFile
 
 from .case import FluidCase
@@ -116,6 +118,24 @@ def hold_while_interface_moves(residual_control) -> None:
         residual_control[name] = dict(HELD_STILL)
 
 
+def axis_normal_patches(case: Path, names: list[str]) -> list[str]:
+    """Those of ``names`` that are straight, each normal to x or to y (the side faces of
+    the 2-D mesh aside): along them the rbf motion lets points slide."""
+    points = np.asarray(FoamFile(case / "constant/polyMesh/points")[None], dtype=float)
+    offsets, idx = FoamFile(case / "constant/polyMesh/faces")[None]
+    entries = dict(FoamFile(case / "constant/polyMesh/boundary")[None])
+    out = []
+    for name in names:
+        start, n = int(entries[name]["startFace"]), int(entries[name]["nFaces"])
+        first = np.asarray(offsets[start : start + n])
+        a, b, c = (points[np.asarray(idx)[first + k]] for k in range(3))
+        normal = np.cross(b - a, c - a)
+        normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+        if n and any(np.all(np.abs(normal[:, k]) > 1.0 - 1e-9) for k in (0, 1)):
+            out.append(name)
+    return out
+
+
 def write_coupling(
     case: Path,
     beam_patches: list[str] | tuple[str, ...],
@@ -123,8 +143,15 @@ def write_coupling(
     s: Any,
     density: float,
     mesh_motion: str = "laplacian",
+    *,
+    rbf_layer: float = 0.0,
+    rbf_sliding: bool = False,
 ) -> None:
-    """What any case needs to move with the beam: motion solver, coupler, comms dir."""
+    """What any case needs to move with the beam: motion solver, coupler, comms dir.
+
+    ``rbf_layer`` (m) and ``rbf_sliding``: the rbf motion's rotation layer and whether
+    its straight walls let points slide (``fluid.rbf_layer``, ``fluid.rbf_sliding_walls``).
+    """
     solver = MOTION_SOLVERS[mesh_motion]
     libs = ["fvMotionSolvers"]
     coeffs: dict[str, Any] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
@@ -140,7 +167,14 @@ def write_coupling(
         libs.append(f'"{lib}"')
         fixed = [n for n, kind in patch_types(case).items()
                  if n not in beam_patches and kind not in CONSTRAINT_TYPES]  # fmt: skip
-        coeffs = {"movingPatches": list(beam_patches), "fixedPatches": fixed, "fixedStride": 2}
+        sliding = axis_normal_patches(case, fixed) if rbf_sliding else []
+        coeffs = {"movingPatches": list(beam_patches),
+                  "fixedPatches": [n for n in fixed if n not in sliding],
+                  "slidingPatches": sliding, "fixedStride": 2}  # fmt: skip
+        if rbf_layer > 0:
+            # the beam's normal at rest, in the plane (0.0 - : no negative zero)
+            normal = [0.0 - math.sin(axis.direction), math.cos(axis.direction), 0.0]
+            coeffs.update(layerDistance=float(rbf_layer), layerNormal=normal)
     with FoamFile(case / "constant/dynamicMeshDict") as f:
         f["dynamicFvMesh"] = "dynamicMotionSolverFvMesh"
         f["motionSolverLibs"] = libs

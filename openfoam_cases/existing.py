@@ -210,7 +210,16 @@ def build_existing(
         s = lumped_locations(beam.length, beam.elements, max(2, faces // 2), fluid.lumped_points)
         axis = LumpedAxis(tuple(beam.clamp), beam.direction, 0.5 * (z0 + z1))
         _add_coupling_controls(tmp, scene, end_time, depth)
-        write_coupling(tmp, beams, axis, s, fluid.density, fluid.mesh_motion)
+        write_coupling(
+            tmp,
+            beams,
+            axis,
+            s,
+            fluid.density,
+            fluid.mesh_motion,
+            rbf_layer=fluid.rbf_layer * beam.length,
+            rbf_sliding=fluid.rbf_sliding_walls,
+        )
         nu = FoamFile(tmp / "constant/transportProperties").get("nu")
         nu_value = float(nu[-1] if isinstance(nu, (list, tuple)) else getattr(nu, "value", nu))
         Manifest(

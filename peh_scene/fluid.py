@@ -141,8 +141,21 @@ class Fluid(_Section):
         "valid at larger tip rotations, but its explicit part moves the mesh again on every "
         "outer corrector, so PIMPLE's residuals stall: up to outer_correctors a step), or "
         "rbf: our rbfBeamDisplacement (thin-plate-spline interpolation from the beam's and "
-        "the fixed walls' points; needs the library that 'python -m openfoam_cases "
-        "build-library' builds)",
+        "the walls' points, the beam's rotation carried by rbf_layer; needs the library "
+        "that 'python -m openfoam_cases build-library' builds)",
+    )
+    rbf_layer: Annotated[float, Field(ge=0.0, lt=0.5)] = Field(
+        default=0.005,
+        description="rbf: control points this far from the beam (a fraction of its "
+        "length) on both sides and beyond its ends take the rigid motion of their "
+        "section, so that cells near the beam turn with it instead of shearing by its "
+        "rotation (0: the beam's displacement alone)",
+    )
+    rbf_sliding_walls: bool = Field(
+        default=True,
+        description="rbf: points of straight walls, inlets and outlets normal to x or y "
+        "slide along them (off: held in place, which shears the cells next to a wall as "
+        "the beam drags the field past it)",
     )
     viscous_traction: bool = Field(
         default=True,

@@ -32,12 +32,12 @@ def test_the_library_links_and_defines_its_types(library):
     assert all(t.encode() in library.read_bytes() for t in TYPES)
 
 
-def _case(path, motion):
+def _case(path, motion, **fluid):
     """A channel case of 24 cells along a 20-element beam with the given mesh motion."""
     scene = parse_scene({
         "beam": {"elements": 20},
         "time": {"end": 0.01},
-        "fluid": {"cells_along_beam": 24, "dt": 1.0e-3, "mesh_motion": motion},
+        "fluid": {"cells_along_beam": 24, "dt": 1.0e-3, "mesh_motion": motion, **fluid},
     })  # fmt: skip
     return build_case(scene, path)
 
@@ -50,9 +50,9 @@ def _peak_shape(case, rotation, deflection):
     return centre_line(lambda q: wave.psi(q, 0.025), s, tuple(case.manifest.origin), 0.0)
 
 
-def _moved(tmp_path, motion, rotation, deflection):
+def _moved(tmp_path, motion, rotation, deflection, name=None, **fluid):
     """A coarse-ish channel case moved to a standing wave's peak shape; checkMesh of it."""
-    case = _case(tmp_path / motion, motion)
+    case = _case(tmp_path / (name or motion), motion, **fluid)
     points, angles = _peak_shape(case, rotation, deflection)
     moved = move_mesh_to(case, points, angles)
     return case, moved, points, mesh_at(case.path, moved.name)
@@ -65,7 +65,8 @@ def test_rbf_motion_holds_a_tip_rotation_of_1p5_rad_where_the_laplacian_folds(tm
     case, moved, points, rbf = _moved(tmp_path, "rbf", 1.5, 0.2)
     assert stock["wrongly_oriented_faces"] > 0
     assert rbf["wrongly_oriented_faces"] == 0 and rbf["min_volume"] > 0
-    assert rbf["max_non_orthogonality"] < 80
+    # the target: below 70 deg (about 60 here)
+    assert rbf["max_non_orthogonality"] < 70
     # the beam keeps the lumped points' positions: the moved tip is where it was sent
     import pyvista as pv
 
@@ -90,3 +91,54 @@ def test_rbf_motion_on_two_ranks_moves_the_mesh_as_in_serial(tmp_path, library):
     rest_points = np.asarray(FoamFile(tmp_path / "ranks1/constant/polyMesh/points")[None])
     assert np.abs(moved[1] - rest_points).max() > 0.1
     assert np.abs(moved[2] - moved[1]).max() < 1e-9
+
+
+def test_the_rotation_layer_and_the_sliding_walls_are_what_hold_1p5_rad(tmp_path, library):
+    """The beam's displacement alone, interpolated to walls held in place, shears the cells
+    by about the tip rotation (80 deg and more at 1.5 rad); each of the two parts removes
+    one of the two shears (next to the beam, next to the walls)."""
+    worst = {}
+    for name, fluid in {"neither": {"rbf_layer": 0.0, "rbf_sliding_walls": False},
+                        "layer": {"rbf_sliding_walls": False},
+                        "both": {}}.items():  # fmt: skip
+        worst[name] = _moved(tmp_path, "rbf", 1.5, 0.2, name=name, **fluid)[3]
+    angle = {k: v["max_non_orthogonality"] for k, v in worst.items()}
+    assert angle["neither"] > 75 and angle["layer"] > 75
+    assert angle["both"] < angle["neither"] - 15
+
+
+def test_sliding_wall_points_stay_on_their_walls(tmp_path, library):
+    from foamlib import FoamFile
+
+    case, moved, _, _ = _moved(tmp_path, "rbf", 1.5, 0.2)
+    rest = np.asarray(FoamFile(case.path / "constant/polyMesh/points")[None])
+    now = np.asarray(FoamFile(moved / "polyMesh/points")[None])
+    for y in (rest[:, 1].min(), rest[:, 1].max()):  # the bottom and top walls
+        wall = np.abs(rest[:, 1] - y) < 1e-12
+        assert np.abs(now[wall, 1] - y).max() < 1e-12
+        assert np.abs(now[wall, 0] - rest[wall, 0]).max() > 1e-3  # they slid
+    for x in (rest[:, 0].min(), rest[:, 0].max()):  # the inlet and outlet
+        ends = np.abs(rest[:, 0] - x) < 1e-12
+        assert np.abs(now[ends, 0] - x).max() < 1e-12
+
+
+def test_a_curved_wall_is_held_and_the_straight_ones_slide(tmp_path, library):
+    """Turek-Hron's cylinder is curved: its points stay fixed; the channel's straight walls,
+    inlet and outlet slide. The rotation layer lies along the bar's normal at rest."""
+    from foamlib import FoamFile
+
+    from openfoam_cases.geometry.turek_hron import RADIUS
+
+    root = 0.2 + (RADIUS**2 - 0.01**2) ** 0.5
+    scene = parse_scene({
+        "beam": {"clamp": [root, 0.2], "length": 0.6 - root, "elements": 20},
+        "time": {"end": 0.003},
+        "fluid": {"geometry": "turek_hron", "density": 1000.0, "viscosity": 1.0,
+                  "inlet_velocity": 1.0, "dt": 1e-3, "mesh_motion": "rbf"},
+    })  # fmt: skip
+    case = build_case(scene, tmp_path / "th", end_time=0.003)
+    coeffs = FoamFile(case.path / "constant/dynamicMeshDict")["rbfBeamDisplacementCoeffs"]
+    assert list(coeffs["fixedPatches"]) == ["cylinder"]
+    assert set(coeffs["slidingPatches"]) == {"inlet", "outlet", "bottom", "top"}
+    assert coeffs["layerDistance"] == pytest.approx(0.005 * scene.beam.length)
+    assert list(coeffs["layerNormal"]) == [0.0, 1.0, 0.0]

@@ -40,14 +40,15 @@ SOURCES = sorted(SRC.glob("*.C"))
 #: the run-time type names the library must define
 TYPES = ("rbfBeamDisplacement",)
 #: headers needed, as folders of the source tree's src/
-INCLUDES = ("OpenFOAM", "OSspecific/POSIX", "finiteVolume", "meshTools", "dynamicMesh")
+INCLUDES = ("OpenFOAM", "OSspecific/POSIX", "finiteVolume", "meshTools", "dynamicMesh",
+            "fvMotionSolver", "lumpedPointMotion")  # fmt: skip
 #: wmake's linux64GccDPInt32Opt flags (Debian's build): without WM_DP or NoRepository
 #: nothing compiles; WM_LABEL_SIZE must be the binaries' 32
 FLAGS = (
     "-std=c++11", "-m64", "-DOPENFOAM=1912", "-DWM_DP", "-DWM_LABEL_SIZE=32",
     "-DNoRepository", "-ftemplate-depth-100", "-fPIC", "-O3", "-shared",
 )  # fmt: skip
-LIBS = ("-lfiniteVolume", "-ldynamicMesh", "-lOpenFOAM")
+LIBS = ("-lfiniteVolume", "-ldynamicMesh", "-llumpedPointMotion", "-lOpenFOAM")
 
 
 class LibraryError(RuntimeError):

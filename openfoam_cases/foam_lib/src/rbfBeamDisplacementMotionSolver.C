@@ -6,6 +6,8 @@
 #include "addToRunTimeSelectionTable.H"
 #include "boundBox.H"
 #include "HashSet.H"
+#include "Map.H"
+#include "lumpedPointIOMovement.H"
 
 #include <algorithm>
 
@@ -61,6 +63,38 @@ namespace
 }
 
 
+Foam::label Foam::rbfBeamDisplacementMotionSolver::normalComponent
+(
+    const label patchi
+) const
+{
+    const polyPatch& pp = mesh().boundaryMesh()[patchi];
+    // which in-plane component each face's normal lies along (-1: no face here)
+    label which = -1;
+    bool straight = true;
+    for (const vector& n : pp.faceNormals())
+    {
+        const label c = mag(n[ia_]) > mag(n[ib_]) ? 0 : 1;
+        straight = straight && (which < 0 || c == which)
+            && mag(n[c == 0 ? ib_ : ia_]) < 1e-6;
+        which = c;
+    }
+    // the same answer on every rank (a rank may hold none of the patch's faces)
+    label lo = which < 0 ? labelMax : which;
+    label hi = which;
+    reduce(straight, andOp<bool>());
+    reduce(lo, minOp<label>());
+    reduce(hi, maxOp<label>());
+    if (!straight || lo == labelMax || lo != hi)
+    {
+        FatalErrorInFunction
+            << "slidingPatches: " << pp.name() << " is not a straight wall normal to "
+            << "one of the in-plane axes; name it in fixedPatches" << exit(FatalError);
+    }
+    return lo;
+}
+
+
 void Foam::rbfBeamDisplacementMotionSolver::selectControls
 (
     const dictionary& coeffs
@@ -98,23 +132,78 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
             << "fixedStride: " << stride_ << ": at least 1" << exit(FatalError);
     }
 
-    // one plane of the 2-D mesh; moving points first (a point on both moves)
-    labelHashSet seen;
-    DynamicList<label> controls;
-    for (const label p : moving)
+    // one plane of the 2-D mesh; moving points first. What a point holds is the
+    // union over its patches (a corner of two sliding walls holds both)
+    Map<label> index;
+    DynamicList<label> controls, holds;
+    auto take = [&](const label p, const label bits)
     {
-        if (points0()[p][iz] < zMid && seen.insert(p)) { controls.append(p); }
-    }
+        if (points0()[p][iz] >= zMid) { return; }
+        const auto iter = index.cfind(p);
+        if (iter.found())
+        {
+            holds[*iter] |= bits;
+            return;
+        }
+        index.insert(p, controls.size());
+        controls.append(p);
+        holds.append(bits);
+    };
+    for (const label p : moving) { take(p, 3); }
     nMoving_ = controls.size();
-    // every fixed point here; which of them count is decided over all ranks (factorise),
-    // so that the interpolation does not depend on the decomposition
-    for (const label p : fixed)
-    {
-        if (points0()[p][iz] < zMid && seen.insert(p)) { controls.append(p); }
-    }
-    controlPoints_.transfer(controls);
+    // every fixed and sliding point here; which of them count is decided over all
+    // ranks (factorise), so that the interpolation does not depend on the decomposition
+    for (const label p : fixed) { take(p, 3); }
     valuedPoints_ = moving;
     valuedPoints_.append(fixed);
+
+    DynamicList<label> sliding, slidingHolds;
+    const wordList slidingNames
+    (
+        coeffs.lookupOrDefault<wordList>("slidingPatches", wordList())
+    );
+    for (const word& name : slidingNames)
+    {
+        const label id = mesh().boundaryMesh().findPatchID(name);
+        if (id < 0)
+        {
+            FatalErrorInFunction
+                << "slidingPatches: no patch " << name << " in the mesh; patches are "
+                << mesh().boundaryMesh().names() << exit(FatalError);
+        }
+        const label c = normalComponent(id);
+        for (const label p : mesh().boundaryMesh()[id].meshPoints())
+        {
+            take(p, 1 << c);
+            sliding.append(p);
+            slidingHolds.append(c);
+        }
+    }
+    controlPoints_.transfer(controls);
+    holds_.transfer(holds);
+    slidingPoints_.transfer(sliding);
+    slidingHolds_.transfer(slidingHolds);
+
+    layer_ = coeffs.lookupOrDefault<scalar>("layerDistance", 0);
+    if (layer_ < 0)
+    {
+        FatalErrorInFunction
+            << "layerDistance: " << layer_ << ": at least 0 (0: no rotation layer)"
+            << exit(FatalError);
+    }
+    if (layer_ > 0)
+    {
+        layerNormal_ = coeffs.get<vector>("layerNormal");
+        layerNormal_[iz] = 0;
+        if (mag(layerNormal_) < SMALL)
+        {
+            FatalErrorInFunction
+                << "layerNormal: " << coeffs.get<vector>("layerNormal")
+                << ": needs a component in the plane of the 2-D case"
+                << exit(FatalError);
+        }
+        layerNormal_ /= mag(layerNormal_);
+    }
 }
 
 
@@ -125,6 +214,10 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     all[Pstream::myProcNo()] = pointField(points0(), controlPoints_);
     Pstream::gatherList(all);
     Pstream::scatterList(all);
+    List<labelList> holdsOf(Pstream::nProcs());
+    holdsOf[Pstream::myProcNo()] = holds_;
+    Pstream::gatherList(holdsOf);
+    Pstream::scatterList(holdsOf);
     labelList movingOf(Pstream::nProcs(), 0);
     movingOf[Pstream::myProcNo()] = nMoving_;
     Pstream::gatherList(movingOf);
@@ -132,6 +225,7 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     rankSizes_.setSize(all.size());
     DynamicList<point> unique;
     DynamicList<bool> moves;
+    DynamicList<label> holds;
     forAll(all, proci)
     {
         rankSizes_[proci] = all[proci].size();
@@ -139,6 +233,19 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
         {
             unique.append(all[proci][i]);
             moves.append(i < movingOf[proci]);
+            holds.append(holdsOf[proci][i]);
+        }
+    }
+    if (layer_ > 0)
+    {
+        DynamicList<point> moving, others;
+        forAll(unique, i) { (moves[i] ? moving : others).append(unique[i]); }
+        makeLayer(moving, others);
+        for (const point& p : layer0_)
+        {
+            unique.append(p);
+            moves.append(true);
+            holds.append(3);
         }
     }
 
@@ -160,27 +267,24 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
             (p[ia_] - centre_[ia_])/scale_, (p[ib_] - centre_[ib_])/scale_
         );
     };
-
-    // An unused control point gets the identity row and a zero basis column (its weight
-    // does nothing): a repeat would make the matrix singular
-    lu_.setSize(n + 3);
-    lu_ = Zero;
     List<Vector2D<scalar>> c(n);
     forAll(c, i) { c[i] = ab(unique[i]); }
-    // Unused control points: a repeat of an earlier one (a point on two ranks), and the
-    // fixed points between every fixedStride-th in the order of their coordinates
-    unused_.setSize(n, false);
+
+    // Left out of both systems: a repeat of an earlier point (a point on two ranks),
+    // and the points of the fixed and sliding patches between every fixedStride-th in
+    // the order of their coordinates
+    boolList repeat(n, false);
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < i && !unused_[i]; ++j)
+        for (label j = 0; j < i && !repeat[i]; ++j)
         {
-            unused_[i] = !unused_[j] && mag(c[i] - c[j]) < 1e-9;
+            repeat[i] = !repeat[j] && mag(c[i] - c[j]) < 1e-9;
         }
     }
     DynamicList<label> fixedOnes;
     for (label i = 0; i < n; ++i)
     {
-        if (!moves[i] && !unused_[i]) { fixedOnes.append(i); }
+        if (!moves[i] && !repeat[i]) { fixedOnes.append(i); }
     }
     std::sort
     (
@@ -192,25 +296,47 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     );
     forAll(fixedOnes, k)
     {
-        if (k % stride_ != 0) { unused_[fixedOnes[k]] = true; }
+        if (k % stride_ != 0) { repeat[fixedOnes[k]] = true; }
     }
-    for (label i = 0; i < n; ++i)
+    boolList inAny(n, false);
+    for (label comp = 0; comp < 2; ++comp)
     {
-        if (unused_[i])
+        unused_[comp].setSize(n);
+        for (label i = 0; i < n; ++i)
         {
-            lu_(i, i) = 1;
-            continue;
+            unused_[comp][i] = repeat[i] || !(holds[i] & (1 << comp));
+            inAny[i] = inAny[i] || !unused_[comp][i];
         }
-        for (label j = 0; j < n; ++j)
-        {
-            if (!unused_[j]) { lu_(i, j) = phi(mag(c[i] - c[j])); }
-        }
-        lu_(i, n) = lu_(n, i) = 1;
-        lu_(i, n + 1) = lu_(n + 1, i) = c[i].x();
-        lu_(i, n + 2) = lu_(n + 2, i) = c[i].y();
     }
-    pivots_.setSize(n + 3);
-    LUDecompose(lu_, pivots_);
+
+    // An unused control point gets the identity row and a zero weight in its
+    // component's system: a repeat would make the matrix singular
+    label used[2] = {0, 0};
+    for (label comp = 0; comp < 2; ++comp)
+    {
+        const boolList& out = unused_[comp];
+        scalarSquareMatrix& lu = lu_[comp];
+        lu.setSize(n + 3);
+        lu = Zero;
+        for (label i = 0; i < n; ++i)
+        {
+            if (out[i])
+            {
+                lu(i, i) = 1;
+                continue;
+            }
+            ++used[comp];
+            for (label j = 0; j < n; ++j)
+            {
+                if (!out[j]) { lu(i, j) = phi(mag(c[i] - c[j])); }
+            }
+            lu(i, n) = lu(n, i) = 1;
+            lu(i, n + 1) = lu(n + 1, i) = c[i].x();
+            lu(i, n + 2) = lu(n + 2, i) = c[i].y();
+        }
+        pivots_[comp].setSize(n + 3);
+        LUDecompose(lu, pivots_[comp]);
+    }
 
     const pointField& p0 = points0();
     basis_.setSize(p0.size(), n + 3);
@@ -219,16 +345,87 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
         const Vector2D<scalar> x(ab(p0[pi]));
         for (label j = 0; j < n; ++j)
         {
-            basis_(pi, j) = unused_[j] ? 0 : phi(mag(x - c[j]));
+            basis_(pi, j) = inAny[j] ? phi(mag(x - c[j])) : 0;
         }
         basis_(pi, n) = 1;
         basis_(pi, n + 1) = x.x();
         basis_(pi, n + 2) = x.y();
     }
-    label used = 0;
-    for (const bool u : unused_) { if (!u) { ++used; } }
-    Info<< "rbfBeamDisplacement: " << used << " control points, basis of "
+    Info<< "rbfBeamDisplacement: " << used[0] << " and " << used[1]
+        << " control points (the two in-plane components), basis of "
         << p0.size() << " points" << endl;
+}
+
+
+void Foam::rbfBeamDisplacementMotionSolver::makeLayer
+(
+    const UList<point>& moving,
+    const UList<point>& others
+)
+{
+    // the beam's axis at rest: in the plane, normal to layerNormal
+    vector axis(Zero);
+    axis[ia_] = -layerNormal_[ib_];
+    axis[ib_] = layerNormal_[ia_];
+    scalar lo = GREAT, hi = -GREAT;
+    for (const point& p : moving)
+    {
+        lo = min(lo, p & axis);
+        hi = max(hi, p & axis);
+    }
+    const scalar endTol = 1e-6*max(hi - lo, SMALL);
+    // a layer point closer than this to a control point would only repeat it
+    const scalar tol = 0.25*layer_;
+    DynamicList<point> pts;
+    auto near = [tol](const point& q, const UList<point>& list)
+    {
+        for (const point& o : list)
+        {
+            if (mag(q - o) < tol) { return true; }
+        }
+        return false;
+    };
+    auto add = [&](const point& q)
+    {
+        if (!near(q, others) && !near(q, moving) && !near(q, pts)) { pts.append(q); }
+    };
+    const vector n(layer_*layerNormal_);
+    for (const point& p : moving)
+    {
+        add(p + n);
+        add(p - n);
+        // beyond either end of the beam, along its axis
+        const scalar a = p & axis;
+        for (const scalar end : {lo, hi})
+        {
+            if (mag(a - end) < endTol)
+            {
+                const point q(p + (end == hi ? 1 : -1)*layer_*axis);
+                add(q);
+                add(q + n);
+                add(q - n);
+            }
+        }
+    }
+    layer0_ = pointField(pts);
+    Info<< "rbfBeamDisplacement: a rotation layer of " << layer0_.size()
+        << " control points at " << layer_ << " m from the beam" << endl;
+}
+
+
+Foam::tmp<Foam::vectorField>
+Foam::rbfBeamDisplacementMotionSolver::layerDisplacement() const
+{
+    const lumpedPointIOMovement* movement =
+        lumpedPointIOMovement::lookupInRegistry(mesh().thisDb());
+    if (!movement)
+    {
+        FatalErrorInFunction
+            << "layerDistance: the rotation layer takes its sections' rigid motion from "
+            << "a lumpedPointDisplacement condition on the moving patches; there is "
+            << "none (set layerDistance 0)" << exit(FatalError);
+    }
+    return movement->displacePoints(layer0_, identity(layer0_.size()));
 }
 
 
@@ -328,26 +525,58 @@ void Foam::rbfBeamDisplacementMotionSolver::solve()
     all[Pstream::myProcNo()] = vectorField(disp, controlPoints_);
     Pstream::gatherList(all);
     Pstream::scatterList(all);
-    const label n = lu_.m() - 3;
-    List<vector> w(n + 3, Zero);
+    const label n = lu_[0].m() - 3;
+    List<vector> controls(n, Zero);
     label k = 0;
     for (const vectorField& part : all)
     {
-        for (const vector& d : part) { w[k++] = d; }
+        for (const vector& d : part) { controls[k++] = d; }
     }
-    recordChange(SubList<vector>(w, n));
-    LUBacksubstitute(lu_, pivots_, w);
+    if (layer0_.size())
+    {
+        // the same on every rank: the lumped state is every rank's
+        const tmp<vectorField> layer(layerDisplacement());
+        for (const vector& d : layer()) { controls[k++] = d; }
+    }
+    recordChange(controls);
 
-    // every point but those of the patches with their own values
+    // the weights of each in-plane component (an unused point's weight is zero)
+    const label dirs[2] = {ia_, ib_};
+    FixedList<scalarField, 2> w;
+    for (label comp = 0; comp < 2; ++comp)
+    {
+        w[comp].setSize(n + 3, 0);
+        for (label i = 0; i < n; ++i)
+        {
+            if (!unused_[comp][i]) { w[comp][i] = controls[i][dirs[comp]]; }
+        }
+        LUBacksubstitute(lu_[comp], pivots_[comp], w[comp]);
+    }
+
+    // every point but those of the patches with their own values (a sliding
+    // point keeps its normal component and moves along its wall)
     const vectorField kept(disp, valuedPoints_);
+    const vectorField keptSliding(disp, slidingPoints_);
+    const scalarField& wa = w[0];
+    const scalarField& wb = w[1];
     forAll(disp, pi)
     {
-        vector d(Zero);
+        scalar a = 0, b = 0;
         for (label j = 0; j < n + 3; ++j)
         {
-            d += basis_(pi, j)*w[j];
+            const scalar f = basis_(pi, j);
+            a += f*wa[j];
+            b += f*wb[j];
         }
+        vector d(Zero);
+        d[ia_] = a;
+        d[ib_] = b;
         disp[pi] = d;
+    }
+    forAll(slidingPoints_, i)
+    {
+        const label c = dirs[slidingHolds_[i]];
+        disp[slidingPoints_[i]][c] = keptSliding[i][c];
     }
     forAll(valuedPoints_, i)
     {
