@@ -29,9 +29,10 @@ accuracy_levels:
            fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2}
   medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
   fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
-  # finer's step is a whole fraction of the 0.01 s write interval on both branches (150
-  # and, scaled by 1.5625, 96 steps): a step that is not writes no restart point
-  finer: {fluid.mesh: finer, fluid.dt: 6.666666666666667e-5, coupling.tolerance: 5.0e-5}
+  # finer takes medium's step (2e-4 s, a Courant number of about 0.6 along the beam,
+  # below f_coarse_dt2's 0.8): the steps halved and doubled move the answers by 0.1-0.3 %,
+  # the mesh levels by 5-15 %, so the finer level's budget goes to its cells
+  finer: {fluid.mesh: finer, fluid.dt: 2.0e-4, coupling.tolerance: 5.0e-5}
   finest: {fluid.mesh: finest, fluid.dt: 5.0e-5, coupling.tolerance: 5.0e-5}
 conditions:
   # fast branch: the mesh levels from rest, each level's step halved and doubled
@@ -95,7 +96,9 @@ warm_start_from:
   # the mesh moved to the beam, U and p mapped; openfoam_cases.level_map)
   f_medium_warm: f_coarse
   f_fine: f_medium
-  f_finer: f_fine
+  # finer from the coarse limit cycle (f_medium_warm: a warm start across levels does not
+  # bias the limit cycle), not through medium and fine
+  f_finer: f_coarse
   s_fine: s_medium
   f_coarse_cont: f_coarse
   s_coarse_cont: s_coarse

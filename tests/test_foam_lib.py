@@ -142,3 +142,20 @@ def test_a_curved_wall_is_held_and_the_straight_ones_slide(tmp_path, library):
     assert set(coeffs["slidingPatches"]) == {"inlet", "outlet", "bottom", "top"}
     assert coeffs["layerDistance"] == pytest.approx(0.005 * scene.beam.length)
     assert list(coeffs["layerNormal"]) == [0.0, 1.0, 0.0]
+
+
+@pytest.mark.parametrize("sliding", [True, False])
+def test_every_wall_holds_every_second_of_its_points(tmp_path, library, sliding):
+    """fixedStride counts patch by patch: counted over all the walls at once, the channel's
+    two walls alternated in coordinate order and the top one got no control point, so a
+    beam deflected towards it pushed the cells there through it (the prescribed bed
+    diverged at 0.054 s)."""
+    import re
+
+    case, *_ = _moved(tmp_path, "rbf", 1.0, 0.14, rbf_sliding_walls=sliding)
+    log = (case.path / "log.moveDynamicMesh").read_text()
+    line = re.search(r"control points of the walls:(.*)", log).group(1)
+    held = {name: (int(a), int(b)) for name, a, b in re.findall(r"(\w+) (\d+)/(\d+)", line)}
+    assert set(held) == {"inlet", "outlet", "top", "bottom"}
+    for name, (taken, points) in held.items():
+        assert taken == (points + 1) // 2, name

@@ -135,8 +135,8 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
     // one plane of the 2-D mesh; moving points first. What a point holds is the
     // union over its patches (a corner of two sliding walls holds both)
     Map<label> index;
-    DynamicList<label> controls, holds;
-    auto take = [&](const label p, const label bits)
+    DynamicList<label> controls, holds, groups;
+    auto take = [&](const label p, const label bits, const label group)
     {
         if (points0()[p][iz] >= zMid) { return; }
         const auto iter = index.cfind(p);
@@ -148,12 +148,17 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
         index.insert(p, controls.size());
         controls.append(p);
         holds.append(bits);
+        groups.append(group);
     };
-    for (const label p : moving) { take(p, 3); }
+    for (const label p : moving) { take(p, 3, -1); }
     nMoving_ = controls.size();
     // every fixed and sliding point here; which of them count is decided over all
     // ranks (factorise), so that the interpolation does not depend on the decomposition
-    for (const label p : fixed) { take(p, 3); }
+    for (const word& name : coeffs.get<wordList>("fixedPatches"))
+    {
+        const label id = mesh().boundaryMesh().findPatchID(name);
+        for (const label p : mesh().boundaryMesh()[id].meshPoints()) { take(p, 3, id); }
+    }
     valuedPoints_ = moving;
     valuedPoints_.append(fixed);
 
@@ -174,13 +179,14 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
         const label c = normalComponent(id);
         for (const label p : mesh().boundaryMesh()[id].meshPoints())
         {
-            take(p, 1 << c);
+            take(p, 1 << c, id);
             sliding.append(p);
             slidingHolds.append(c);
         }
     }
     controlPoints_.transfer(controls);
     holds_.transfer(holds);
+    groupOf_.transfer(groups);
     slidingPoints_.transfer(sliding);
     slidingHolds_.transfer(slidingHolds);
 
@@ -214,10 +220,13 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     all[Pstream::myProcNo()] = pointField(points0(), controlPoints_);
     Pstream::gatherList(all);
     Pstream::scatterList(all);
-    List<labelList> holdsOf(Pstream::nProcs());
+    List<labelList> holdsOf(Pstream::nProcs()), groupsOf(Pstream::nProcs());
     holdsOf[Pstream::myProcNo()] = holds_;
+    groupsOf[Pstream::myProcNo()] = groupOf_;
     Pstream::gatherList(holdsOf);
     Pstream::scatterList(holdsOf);
+    Pstream::gatherList(groupsOf);
+    Pstream::scatterList(groupsOf);
     labelList movingOf(Pstream::nProcs(), 0);
     movingOf[Pstream::myProcNo()] = nMoving_;
     Pstream::gatherList(movingOf);
@@ -225,7 +234,7 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     rankSizes_.setSize(all.size());
     DynamicList<point> unique;
     DynamicList<bool> moves;
-    DynamicList<label> holds;
+    DynamicList<label> holds, groups;
     forAll(all, proci)
     {
         rankSizes_[proci] = all[proci].size();
@@ -234,6 +243,7 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
             unique.append(all[proci][i]);
             moves.append(i < movingOf[proci]);
             holds.append(holdsOf[proci][i]);
+            groups.append(groupsOf[proci][i]);
         }
     }
     if (layer_ > 0)
@@ -246,6 +256,7 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
             unique.append(p);
             moves.append(true);
             holds.append(3);
+            groups.append(-1);
         }
     }
 
@@ -271,8 +282,11 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     forAll(c, i) { c[i] = ab(unique[i]); }
 
     // Left out of both systems: a repeat of an earlier point (a point on two ranks),
-    // and the points of the fixed and sliding patches between every fixedStride-th in
-    // the order of their coordinates
+    // and the points of each fixed or sliding patch between every fixedStride-th in the
+    // order of their coordinates. Counted patch by patch: over all patches at once, the
+    // two walls of a channel alternate in that order and one of them got no control
+    // point at all (its side of the field then moves freely, and a beam deflected
+    // towards it can push the cells there through it)
     boolList repeat(n, false);
     for (label i = 0; i < n; ++i)
     {
@@ -289,14 +303,17 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     std::sort
     (
         fixedOnes.begin(), fixedOnes.end(),
-        [&c](label i, label j)
+        [&c, &groups](label i, label j)
         {
+            if (groups[i] != groups[j]) { return groups[i] < groups[j]; }
             return c[i].x() < c[j].x() || (c[i].x() == c[j].x() && c[i].y() < c[j].y());
         }
     );
-    forAll(fixedOnes, k)
+    label k = 0;
+    forAll(fixedOnes, m)
     {
-        if (k % stride_ != 0) { repeat[fixedOnes[k]] = true; }
+        if (m > 0 && groups[fixedOnes[m]] != groups[fixedOnes[m - 1]]) { k = 0; }
+        if (k++ % stride_ != 0) { repeat[fixedOnes[m]] = true; }
     }
     boolList inAny(n, false);
     for (label comp = 0; comp < 2; ++comp)
@@ -354,6 +371,20 @@ void Foam::rbfBeamDisplacementMotionSolver::factorise()
     Info<< "rbfBeamDisplacement: " << used[0] << " and " << used[1]
         << " control points (the two in-plane components), basis of "
         << p0.size() << " points" << endl;
+    // what each fixed or sliding patch holds: every one of them must have some
+    Map<label> taken, of;
+    for (const label i : fixedOnes)
+    {
+        of.set(groups[i], of.lookup(groups[i], 0) + 1);
+        taken.set(groups[i], taken.lookup(groups[i], 0) + (inAny[i] ? 1 : 0));
+    }
+    Info<< "rbfBeamDisplacement: control points of the walls:";
+    for (const label g : of.sortedToc())
+    {
+        Info<< " " << mesh().boundaryMesh()[g].name() << " " << taken.lookup(g, 0)
+            << "/" << of[g];
+    }
+    Info<< endl;
 }
 
 

@@ -62,6 +62,9 @@ class rbfBeamDisplacementMotionSolver
     //- Which in-plane components each control point holds: bit 0 the first,
     //  bit 1 the second (3 for moving and fixed points, one bit for sliding)
     labelList holds_;
+    //- The patch each control point was taken from (-1: a moving one): the
+    //  fixedStride-th points are counted patch by patch
+    labelList groupOf_;
     //- Points of the moving and fixed patches: they keep their conditions' values
     labelList valuedPoints_;
     //- Points of the sliding patches and the component each holds (0 or 1)
