@@ -25,6 +25,7 @@ __all__ = [
     "QUANTITIES",
     "LABELS",
     "run_kind",
+    "observed_order",
     "richardson",
     "references",
     "with_errors",
@@ -63,21 +64,26 @@ def run_kind(rest: str) -> tuple[str, str | None]:
     return "lever", None
 
 
+def observed_order(values: list[float]) -> float | None:
+    """The observed order of three levels refined by RATIO, coarsest first, when their
+    differences keep one sign (negative: the differences grow); else None."""
+    q1, q2, q3 = values
+    if q2 == q3 or q1 == q2:
+        return None
+    ratio = (q1 - q2) / (q2 - q3)
+    return math.log(ratio) / math.log(RATIO) if ratio > 0 else None
+
+
 def richardson(values: list[float]) -> tuple[float, float] | None:
     """(extrapolated value, observed order) of three levels refined by RATIO, when they
     converge monotonically with an order in [1, 4]; else None. Below first order the
     levels are not in the asymptotic range of a second-order discretisation, and the
     extrapolation (a correction of 1 / (RATIO**p - 1), 4.4 times the last difference at
     p = 0.5) says more about the order than about the limit."""
-    q1, q2, q3 = values
-    if q2 == q3 or q1 == q2:
+    order = observed_order(values)
+    if order is None or not 1.0 <= order <= 4.0:
         return None
-    ratio = (q1 - q2) / (q2 - q3)
-    if ratio <= 1.0:
-        return None
-    order = math.log(ratio) / math.log(RATIO)
-    if not 1.0 <= order <= 4.0:
-        return None
+    q2, q3 = values[1:]
     return q3 + (q3 - q2) / (RATIO**order - 1.0), order
 
 
@@ -100,6 +106,11 @@ def references(rows: list[dict]) -> dict:
                     ref = {"value": got[0], "order": got[1],
                            "how": f"Richardson from {', '.join(r['level'] for r in have[-3:])}"
                                   f" (observed order {got[1]:.2f})"}  # fmt: skip
+            if len(have) >= 4:
+                # is the order steady? the same from the three levels before
+                coarser = have[-4:-1]
+                ref["order_coarser"] = observed_order([r[q] for r in coarser])
+                ref["coarser_levels"] = [r["level"] for r in coarser]
             out[(branch, q)] = ref
     return out
 

@@ -165,6 +165,10 @@ def level_rule() -> str:
     return level_rule_text(_load("accuracy_runs.json"))
 
 
+def _order(p: float | None) -> str:
+    return "no monotone order" if p is None else f"{p:.2f}"
+
+
 def accuracy_summary() -> str:
     rows = {r["condition"]: r for r in _load("accuracy_runs.json")}
     refs = _load("accuracy_references.json")
@@ -196,10 +200,15 @@ def accuracy_summary() -> str:
         extrapolated = [(q, refs[f"{branch}:{q}"]) for q in names
                         if "order" in refs.get(f"{branch}:{q}", {})]  # fmt: skip
         if extrapolated:
+            how = extrapolated[0][1]["how"].split(" (")[0]  # "Richardson from a, b, c"
             lines.append(
-                f"- {name}, Richardson from coarse, medium and fine: "
-                + ", ".join(f"{names[q]} {ref['value']:.4g} (observed order {ref['order']:.2f}; "
-                            f"{finest['condition']} {100 * (finest[q] / ref['value'] - 1):+.1f} %)"
+                f"- {name}, {how}: "
+                + ", ".join(f"{names[q]} {ref['value']:.4g} (observed order {ref['order']:.2f}"
+                            + (f", {_order(ref['order_coarser'])} from "
+                               f"{', '.join(ref['coarser_levels'])}" if "coarser_levels" in ref
+                               else "")
+                            + f"; {finest['condition']} "
+                            f"{100 * (finest[q] / ref['value'] - 1):+.1f} %)"
                             for q, ref in extrapolated)
                 + ". A quantity not listed has no clean order (below first order, or not "
                 "monotone); the orders differ between quantities, so these values "

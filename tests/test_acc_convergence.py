@@ -10,6 +10,7 @@ from acc.convergence import (
     RATIO,
     level_rule,
     merged,
+    observed_order,
     richardson,
     run_kind,
     table,
@@ -28,6 +29,17 @@ def test_richardson_recovers_a_known_order_and_limit():
     assert math.isclose(richardson([12.0, 11.0, 10.5])[1], 2.0)
     # below first order: not taken as a clean order
     assert richardson([10.0 + 3.0 * x**0.6 for x in H[:3]]) is None
+
+
+def test_an_order_that_changes_between_level_triples_is_seen():
+    """1 + h + h^2: the h^2 term weighs on the coarse levels (order 1.59), less on the
+    finer ones (1.50), towards first order."""
+    q = [1.0 + x + x**2 for x in H]
+    coarse, fine = observed_order(q[:3]), observed_order(q[1:])
+    assert 1.0 < fine < coarse < 2.0
+    assert coarse - fine == pytest.approx(0.0855, abs=5e-4)
+    assert observed_order([10.0, 11.0, 10.5]) is None  # oscillating
+    assert observed_order([10.0, 10.5, 11.2]) < 0  # the differences grow
 
 
 def test_run_names_say_what_each_run_is():
@@ -63,6 +75,9 @@ def test_levels_against_richardson_and_levers_against_their_control():
     ref = refs["f:tip_amplitude_m"]
     assert ref["value"] == pytest.approx(0.1, rel=1e-9)
     assert ref["order"] == pytest.approx(2.0, rel=1e-9)
+    # steady: the three coarser levels show the same order
+    assert ref["order_coarser"] == pytest.approx(2.0, rel=1e-9)
+    assert ref["coarser_levels"] == ["coarse", "medium", "fine"]
     by = {r["condition"]: r for r in rows}
     for lvl, x in zip(("coarse", "medium", "fine", "finer"), H, strict=True):
         assert by[f"f_{lvl}"]["tip_amplitude_m_error_percent"] == pytest.approx(-20 * x**2)
