@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from bench_static_motion import MOTIONS
 from foamlib import FoamFile
 
 from openfoam_cases import TravellingWave, build_case, find_shim
@@ -111,7 +112,7 @@ CANDIDATES: dict[str, dict] = {
     # without the rotation layer and the sliding walls: the surface displacement alone
     "rbf_plain": {
         "solver": "rbfBeamDisplacement",
-        "scene": {"mesh_motion": "rbf", "rbf_layer": 0.0, "rbf_sliding_walls": False},
+        "scene": MOTIONS["rbf_plain"],
         "diffusivity": [],
     },
     "laplacian_rel0.02": {

@@ -39,8 +39,8 @@ def run_row(level: str, run: Path) -> dict:
         "run": str(run),
         "ranks": ranks,
         "cells": summary.get("cells"),
-        "steps": timing.get("steps"),
-        "fluid_s": timing.get("seconds_fluid"),
+        "steps": timing["steps"],
+        "fluid_s": timing["seconds_fluid"],
         "fluid_s_per_step": timing["seconds_fluid"] / timing["steps"],
         "wall_s_per_step": (clock[-1] - clock[first]) / last,
     }

@@ -122,13 +122,13 @@ def axis_normal_patches(case: Path, names: list[str]) -> list[str]:
     """Those of ``names`` that are straight, each normal to x or to y (the side faces of
     the 2-D mesh aside): along them the rbf motion lets points slide."""
     points = np.asarray(FoamFile(case / "constant/polyMesh/points")[None], dtype=float)
-    offsets, idx = FoamFile(case / "constant/polyMesh/faces")[None]
+    offsets, idx = (np.asarray(a) for a in FoamFile(case / "constant/polyMesh/faces")[None])
     entries = dict(FoamFile(case / "constant/polyMesh/boundary")[None])
     out = []
     for name in names:
         start, n = int(entries[name]["startFace"]), int(entries[name]["nFaces"])
-        first = np.asarray(offsets[start : start + n])
-        a, b, c = (points[np.asarray(idx)[first + k]] for k in range(3))
+        first = offsets[start : start + n]
+        a, b, c = (points[idx[first + k]] for k in range(3))
         normal = np.cross(b - a, c - a)
         normal /= np.linalg.norm(normal, axis=1, keepdims=True)
         if n and any(np.all(np.abs(normal[:, k]) > 1.0 - 1e-9) for k in (0, 1)):
