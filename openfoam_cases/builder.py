@@ -319,10 +319,8 @@ def build_case(
             geometry.beam_patches,
             axis,
             s,
-            fluid.density,
-            fluid.mesh_motion,
-            rbf_layer=fluid.rbf_layer * beam.length,
-            rbf_sliding=fluid.rbf_sliding_walls,
+            fluid,
+            beam.length,
         )
         say("checkMesh")
         report = check_mesh(tmp)

@@ -14,6 +14,8 @@ from typing import Any
 import numpy as np
 from foamlib import FoamFieldFile, FoamFile
 
+from peh_scene.fluid import Fluid
+
 from .case import FluidCase
 from .lumped_point import LumpedAxis, movement_dict
 
@@ -141,17 +143,18 @@ def write_coupling(
     beam_patches: list[str] | tuple[str, ...],
     axis: LumpedAxis,
     s: Any,
-    density: float,
-    mesh_motion: str = "laplacian",
-    *,
-    rbf_layer: float = 0.0,
-    rbf_sliding: bool = False,
+    fluid: Fluid,
+    beam_length: float,
 ) -> None:
     """What any case needs to move with the beam: motion solver, coupler, comms dir.
 
-    ``rbf_layer`` (m) and ``rbf_sliding``: the rbf motion's rotation layer and whether
-    its straight walls let points slide (``fluid.rbf_layer``, ``fluid.rbf_sliding_walls``).
+    From the scene's ``fluid`` section: the density (the lumped forces' scale), the mesh
+    motion, and for the rbf motion its rotation layer (``fluid.rbf_layer``, a fraction of
+    ``beam_length``) and whether its straight walls let points slide
+    (``fluid.rbf_sliding_walls``).
     """
+    mesh_motion = fluid.mesh_motion
+    rbf_layer = fluid.rbf_layer * beam_length
     solver = MOTION_SOLVERS[mesh_motion]
     libs = ["fvMotionSolvers"]
     coeffs: dict[str, Any] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
@@ -167,7 +170,7 @@ def write_coupling(
         libs.append(f'"{lib}"')
         fixed = [n for n, kind in patch_types(case).items()
                  if n not in beam_patches and kind not in CONSTRAINT_TYPES]  # fmt: skip
-        sliding = axis_normal_patches(case, fixed) if rbf_sliding else []
+        sliding = axis_normal_patches(case, fixed) if fluid.rbf_sliding_walls else []
         coeffs = {"movingPatches": list(beam_patches),
                   "fixedPatches": [n for n in fixed if n not in sliding],
                   "slidingPatches": sliding, "fixedStride": 2}  # fmt: skip
@@ -180,7 +183,7 @@ def write_coupling(
         f["motionSolverLibs"] = libs
         f["solver"] = solver
         f[f"{solver}Coeffs"] = coeffs
-    write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=density))
+    write_dict(case / "system/lumpedPointMovement", movement_dict(axis, s, rho_ref=fluid.density))
     write_point_displacement(case, beam_patches)
     (case / "comms").mkdir(exist_ok=True)
     (case / "case.foam").touch()

@@ -215,10 +215,8 @@ def build_existing(
             beams,
             axis,
             s,
-            fluid.density,
-            fluid.mesh_motion,
-            rbf_layer=fluid.rbf_layer * beam.length,
-            rbf_sliding=fluid.rbf_sliding_walls,
+            fluid,
+            beam.length,
         )
         nu = FoamFile(tmp / "constant/transportProperties").get("nu")
         nu_value = float(nu[-1] if isinstance(nu, (list, tuple)) else getattr(nu, "value", nu))

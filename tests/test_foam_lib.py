@@ -159,3 +159,41 @@ def test_every_wall_holds_every_second_of_its_points(tmp_path, library, sliding)
     assert set(held) == {"inlet", "outlet", "top", "bottom"}
     for name, (taken, points) in held.items():
         assert taken == (points + 1) // 2, name
+
+
+@pytest.mark.slow  # 1500 coupled steps from rest, about 7 min on 2 cores
+def test_the_flag_at_20_m_s_passes_where_the_laplacian_stopped_with_a_valid_mesh(tmp_path, library):
+    """The paper's flag at 20 m/s and 20 kg/m^3, coupled, from rest, with the rbf motion:
+    with the stock Laplacian pimpleFoam stopped at 0.502 s at 1.11 rad of tip rotation
+    (benchmarks/measured/mesh_motion.*); here the run goes on to 0.6 s past 1.2 rad, every
+    step converged and every written mesh valid."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from openfoam_cases.mesh_quality import worst_mesh
+
+    root = Path(__file__).resolve().parents[1]
+    sets = {"circuit.coupling": "one_way", "circuit.resistance": 5.0e4,
+            "loads.pulse.force": 40.0, "fluid.mesh": "coarse", "fluid.dt": 4.0e-4,
+            "coupling.tolerance": 1.0e-4, "fluid.outer_tolerance": 1.0e-4,
+            "fluid.mesh_flux_tolerance": 1.0e-2, "fluid.inlet_velocity": 20.0,
+            "fluid.density": 20.0, "fluid.mesh_motion": "rbf", "time.span": 0.6}  # fmt: skip
+    out = tmp_path / "v20"
+    cmd = [sys.executable, "-m", "beam_solver", "fsi", str(root / "config/scenes/paper_flag.yaml"),
+           "--out", str(out), "--quiet"]  # fmt: skip
+    for key, value in sets.items():
+        cmd += ["--set", f"{key}={value}"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
+    # 3: no limit cycle by the span's end (the flag is still beating), an answer here
+    assert proc.returncode in (0, 3), proc.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["end_time"] == pytest.approx(0.6, abs=1e-6)
+    coupling = summary["coupling"]
+    assert coupling["steps"] == 1500 and coupling["unconverged_steps"] == 0
+    with np.load(out / "beam.npz") as beam:
+        assert np.abs(beam["psi"][:, -1]).max() > 1.2
+    mesh = worst_mesh(out / "fluid")
+    assert mesh["checked_times"] >= 50
+    assert mesh["wrongly_oriented_faces"] == 0 and mesh["max_non_orthogonality"] < 70
