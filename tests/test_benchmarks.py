@@ -41,3 +41,56 @@ def test_the_cost_estimate_of_the_default_study_counts_its_jobs():
     assert run.returncode == 0, run.stderr[-2000:]
     assert "fsi               12 jobs" in run.stdout, run.stdout
     assert "core-hours:" in run.stdout and "critical path:" in run.stdout
+
+
+def test_the_paper_slice_reads_slurms_times_and_snakemakes_rules():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from paper_slice import _seconds, measured_cost, slice_config, submitted_rules
+
+    assert _seconds("00:02:05") == 125.0
+    assert _seconds("1-00:00:01") == 86401.0
+    assert _seconds("03:07") == 187.0
+    log = ("rule fsi:\n    output: a\nSubmitted job 3 with external jobid '17'.\n"
+           "Job 3 has been submitted with SLURM jobid 17 (log: x).\n"
+           "rule warm_range:\nJob 5 has been submitted with SLURM jobid 18 (log: y).\n"
+           "localrule all:\n")  # fmt: skip
+    rules = submitted_rules(log)
+    assert rules == {"17": "fsi", "18": "warm_range"}
+    jobs = {"17": {"state": "COMPLETED", "cpus": 2, "seconds": 1800.0},
+            "18": {"state": "COMPLETED", "cpus": 1, "seconds": 360.0}}  # fmt: skip
+    cost = measured_cost(rules, jobs)
+    assert cost["fsi"]["core_hours"] == 1.0 and cost["warm_range"]["core_hours"] == 0.1
+    config = slice_config("v15p0_r20p0", [30.0], [0.5])
+    assert list(config["conditions"]) == ["v15p0_r20p0"]
+    assert config["set"]["circuit.coupling"] == "two_way"  # the paper study's own setting
+    with pytest.raises(SystemExit, match="v99p0_r1p0: not a condition"):
+        slice_config("v99p0_r1p0", [30.0], [0.5])
+
+
+def test_two_studies_are_compared_condition_by_condition(tmp_path):
+    import json
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from compare_studies import compare, markdown
+
+    def study(name, freq, x2):
+        for cond in ("a", "b"):
+            run = tmp_path / name / cond
+            (run / "fsi").mkdir(parents=True)
+            (run / "acc/tip").mkdir(parents=True)
+            coupling = {"steps": 100, "unconverged_steps": 0, "iterations_mean": 2.0,
+                        "outer_correctors_mean": 5.0, "seconds_fluid": 20.0}  # fmt: skip
+            lco = {"frequency_hz": freq, "tip_amplitude_m": 0.1, "voltage_peak_V": 20.0}
+            (run / "fsi/summary.json").write_text(json.dumps(
+                {"stopped": "limit cycle", "lco": lco, "coupling": coupling}))  # fmt: skip
+            chosen = {"x1_m": 0.5, "x2_m": x2, "peak_voltage_V": 80.0}
+            (run / "acc/tip/choice_tip.json").write_text(json.dumps({"chosen": chosen}))
+        return tmp_path / name
+
+    rows = compare(study("base", 20.0, 0.7), study("other", 20.1, 0.69))
+    assert [r["condition"] for r in rows] == ["a", "b"]
+    assert rows[0]["frequency_hz_change_percent"] == pytest.approx(0.5)
+    assert rows[0]["tip_amplitude_m_change_percent"] == 0.0
+    assert rows[0]["acc_tip_same"] is False
+    assert rows[0]["fluid_s_per_step_other"] == 0.2
+    assert "Largest change: f (Hz) 0.50 %" in markdown(rows, tmp_path / "base", tmp_path / "other")
