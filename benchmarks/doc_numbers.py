@@ -402,7 +402,65 @@ def designs_two_way() -> str:
     return "\n".join(lines)
 
 
+def motion_study() -> str:
+    """The default study with the rbf motion against the Laplacian's, their cost side by
+    side, and the accuracy study's levels with each (compare_studies.py, compare_runs.py,
+    motion_levels.py)."""
+    rows = [r for r in _load("study_flag_rbf.json")["rows"] if "steps_base" in r]
+    wall = _load("study_flag_rbf_wall.json")
+    pair = {r["run"]: r for r in _load("mesh_motion_cost_pair.json")}
+    lap, rbf = pair["pair_lap"], pair["pair_rbf"]
+
+    def to(values):
+        return f"{min(values):+.1f} to {max(values):+.1f}"
+
+    def change(key):
+        return to([r[f"{key}_change_percent"] for r in rows])
+
+    studies = [k[:-5] for r in rows[:1] for k in r if k.startswith("acc_") and k.endswith("_same")]
+    rankings = [r[f"{k}_same"] for r in rows for k in studies]
+    shifts = [
+        1000 * max(abs(a - b) for a, b in zip(r[f"{k}_base"], r[f"{k}_other"], strict=True))
+        for r in rows
+        for k in studies
+    ]
+    unconverged = {tag: sum(r[f"unconverged_{tag}"] for r in rows) for tag in ("base", "other")}
+    acc_v = [r[k] for r in rows for k in r
+             if k.startswith("acc_") and k.endswith("_voltage_change_percent")]  # fmt: skip
+    lines = [
+        f"- The default study with `fluid.mesh_motion: rbf` (commit {wall['commit']}), against "
+        f"the Laplacian's record, {len(rows)} conditions: frequency {change('frequency_hz')} %, "
+        f"tip amplitude {change('tip_amplitude_m')} %, full-coverage voltage "
+        f"{change('voltage_peak_V')} %; ACC-range voltage {to(acc_v)} %; the ACC "
+        f"range the same in {sum(rankings)} of {len(rankings)} rankings (the others at most "
+        f"{max(shifts):.0f} mm apart); ACC within {wall['acc_within_best_percent']:g} % of "
+        f"the best range in all {wall['rankings']}; {unconverged['other']} unconverged steps "
+        f"in all with rbf, {unconverged['base']} with the Laplacian.",
+        f"- Side by side on one machine, each on its own v15p0 limit cycle for "
+        f"{lap['steps']} steps: {rbf['fluid_cpu_per_step_s']:.4f} s of pimpleFoam CPU a step "
+        f"with rbf against {lap['fluid_cpu_per_step_s']:.4f} s with the Laplacian "
+        f"({rbf['fluid_cpu_change_percent']:+.1f} %), {rbf['correctors_per_step']:.2f} against "
+        f"{lap['correctors_per_step']:.2f} outer correctors a step.",
+    ]
+    levels = MEASURED / "mesh_motion_levels.json"
+    if levels.exists():
+        names = {"frequency_hz": "frequency", "tip_amplitude_m": "tip amplitude",
+                 "voltage_peak_V": "full-coverage voltage", "tip_acc_V": "tip-study ACC voltage",
+                 "length_acc_V": "length-study ACC voltage"}  # fmt: skip
+        for r in _load("mesh_motion_levels.json")["rows"]:
+            if "reference" not in r:
+                continue
+            lines.append(
+                f"- {r['run']} ({r['level']}), {names[r['quantity']]}: Laplacian "
+                f"{r['recorded_error_percent']:+.1f} %, rbf {r['other_error_percent']:+.1f} % "
+                f"from the reference ({r['reference_how']}); rbf against Laplacian "
+                f"{r['difference_percent']:+.1f} %."
+            )
+    return "\n".join(lines)
+
+
 BLOCKS = {
+    "motion_study": motion_study,
     "designs_two_way": designs_two_way,
     "cost_estimate": cost_estimate,
     "designs_summary": designs_summary,

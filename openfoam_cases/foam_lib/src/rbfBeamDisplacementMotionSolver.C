@@ -37,8 +37,8 @@ Foam::scalar Foam::rbfBeamDisplacementMotionSolver::phi(const scalar r)
 
 namespace
 {
-    // The mesh points of the named patches
-    Foam::labelList patchPoints
+    // The indices of the named patches; a name the mesh does not have is fatal
+    Foam::labelList patchIDs
     (
         const Foam::polyMesh& mesh,
         const Foam::wordList& names,
@@ -46,19 +46,18 @@ namespace
     )
     {
         using namespace Foam;
-        DynamicList<label> out;
-        for (const word& name : names)
+        labelList out(names.size());
+        forAll(names, i)
         {
-            const label id = mesh.boundaryMesh().findPatchID(name);
-            if (id < 0)
+            out[i] = mesh.boundaryMesh().findPatchID(names[i]);
+            if (out[i] < 0)
             {
                 FatalErrorInFunction
-                    << key << ": no patch " << name << " in the mesh; patches are "
+                    << key << ": no patch " << names[i] << " in the mesh; patches are "
                     << mesh.boundaryMesh().names() << exit(FatalError);
             }
-            out.append(mesh.boundaryMesh()[id].meshPoints());
         }
-        return labelList(std::move(out));
+        return out;
     }
 }
 
@@ -117,14 +116,19 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
     const boundBox bb(points0(), true);
     const scalar zMid = 0.5*(bb.min()[iz] + bb.max()[iz]);
 
-    const labelList moving
+    const labelList fixedIDs
     (
-        patchPoints(mesh(), coeffs.get<wordList>("movingPatches"), "movingPatches")
+        patchIDs(mesh(), coeffs.get<wordList>("fixedPatches"), "fixedPatches")
     );
-    const labelList fixed
+    DynamicList<label> moving;
+    for
     (
-        patchPoints(mesh(), coeffs.get<wordList>("fixedPatches"), "fixedPatches")
-    );
+        const label id
+      : patchIDs(mesh(), coeffs.get<wordList>("movingPatches"), "movingPatches")
+    )
+    {
+        moving.append(mesh().boundaryMesh()[id].meshPoints());
+    }
     stride_ = coeffs.lookupOrDefault<label>("fixedStride", 2);
     if (stride_ < 1)
     {
@@ -154,28 +158,29 @@ void Foam::rbfBeamDisplacementMotionSolver::selectControls
     nMoving_ = controls.size();
     // every fixed and sliding point here; which of them count is decided over all
     // ranks (factorise), so that the interpolation does not depend on the decomposition
-    for (const word& name : coeffs.get<wordList>("fixedPatches"))
+    DynamicList<label> valued(moving);
+    for (const label id : fixedIDs)
     {
-        const label id = mesh().boundaryMesh().findPatchID(name);
-        for (const label p : mesh().boundaryMesh()[id].meshPoints()) { take(p, 3, id); }
+        for (const label p : mesh().boundaryMesh()[id].meshPoints())
+        {
+            take(p, 3, id);
+            valued.append(p);
+        }
     }
-    valuedPoints_ = moving;
-    valuedPoints_.append(fixed);
+    valuedPoints_.transfer(valued);
 
     DynamicList<label> sliding, slidingHolds;
-    const wordList slidingNames
+    for
     (
-        coeffs.lookupOrDefault<wordList>("slidingPatches", wordList())
-    );
-    for (const word& name : slidingNames)
+        const label id
+      : patchIDs
+        (
+            mesh(),
+            coeffs.lookupOrDefault<wordList>("slidingPatches", wordList()),
+            "slidingPatches"
+        )
+    )
     {
-        const label id = mesh().boundaryMesh().findPatchID(name);
-        if (id < 0)
-        {
-            FatalErrorInFunction
-                << "slidingPatches: no patch " << name << " in the mesh; patches are "
-                << mesh().boundaryMesh().names() << exit(FatalError);
-        }
         const label c = normalComponent(id);
         for (const label p : mesh().boundaryMesh()[id].meshPoints())
         {
