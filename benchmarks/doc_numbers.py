@@ -369,13 +369,26 @@ def cost_estimate() -> str:
             f"{e['core_hours']:.1f} core-hours, critical path {e['critical_path_h']:.2f} h, "
             f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores."
         )
-    flag = _load("study_flag_wall.json")
+    flag = _load("study_flag_rbf_wall.json")
     lines.append(
-        f"- measured, the default study on 2 cores: {flag['wall_s'] / 3600:.2f} h wall, "
-        f"{flag['job_core_minutes'] / 60:.2f} core-hours of jobs (commit {flag['commit']}, "
-        "before the design rules; the estimate takes its rule costs from that same run, so "
-        "this checks the schedule, not the costs)."
+        f"- measured, the default study (with the rbf motion) on 2 cores: "
+        f"{flag['wall_s'] / 3600:.2f} h wall, {flag['job_core_minutes'] / 60:.2f} core-hours of "
+        f"jobs (commit {flag['commit']}; the estimate takes its rule costs from that same run, "
+        "and counts its 2 copied range jobs as runs, so this checks the schedule, not the costs)."
     )
+    if (MEASURED / "paper_slice.json").exists():
+        sl = _load("paper_slice.json")
+        m, e, r = sl["measured"], sl["estimate"], sl["ratio_measured_to_estimate"]
+        jobs = sum(v["jobs"] for v in m["per_rule"].values())
+        lines.append(
+            f"- measured, a slice of the paper study through SLURM (`benchmarks/paper_slice.py`: "
+            f"{sl['slice']['condition']}, coverages {sl['slice']['coverages']}, centres "
+            f"{sl['slice']['x_mid']}, {jobs} sbatch jobs, commit {sl['commit']}): "
+            f"{m['core_hours']:.2f} core-hours and {m['wall_h']:.2f} h wall against the "
+            f"estimate's {e['core_hours']:.2f} and {e['wall_h']:.2f} h "
+            f"({100 * (r['core_hours'] - 1):+.0f} % and {100 * (r['wall'] - 1):+.0f} %): this "
+            "checks the costs."
+        )
     return "\n".join(lines)
 
 

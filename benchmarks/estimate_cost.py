@@ -7,7 +7,9 @@ The job graph is Snakemake's own (``--d3dag`` of a dry run in an empty folder: e
 the study needs). Each job's cost comes from a record, never a guess written here:
 
 - ``fsi`` and ``warm_range``: the median job of the default study
-  (``benchmarks/measured/rule_resources.json``, coarse level, 4e-4 s), scaled to the
+  (``benchmarks/measured/rule_resources.json``, or ``--resources``; coarse level, 4e-4 s;
+  for ``warm_range`` the jobs that ran a coupled run, not those that copied an equal
+  range's), scaled to the
   study's level by the accuracy study's core-seconds per simulated period
   (``accuracy_runs.json``: each level's run from rest at its own step) and by that
   step over the study's step;
@@ -73,9 +75,17 @@ def level_factor(config: dict) -> tuple[float, str]:
     return factor, how
 
 
-def job_costs(jobs: dict[int, str], factor: float, small: float) -> tuple[dict[int, float], dict]:
-    rec = json.loads((MEASURED / "rule_resources.json").read_text())
-    median = {r["rule"]: r["runtime_median_s"] for r in rec["rows"]}
+def job_costs(
+    jobs: dict[int, str],
+    factor: float,
+    small: float,
+    resources: Path = MEASURED / "rule_resources.json",
+) -> tuple[dict[int, float], dict]:
+    rec = json.loads(resources.read_text())
+    # a range job that copied an equal range's run took a second: the jobs that ran one
+    median = {
+        r["rule"]: r.get("runtime_median_run_s") or r["runtime_median_s"] for r in rec["rows"]
+    }
     per_rule = {}
     for rule in set(jobs.values()):
         if rule in ("fsi", "warm_range"):
@@ -135,6 +145,9 @@ def main(argv=None) -> int:
     ap.add_argument("--cores", type=int, default=2, help="C cores a node (one a job)")
     ap.add_argument("--small", type=float, default=5.0,
                     help="seconds counted for each job of an unmeasured small rule")  # fmt: skip
+    ap.add_argument("--resources", type=Path, default=MEASURED / "rule_resources.json",
+                    help="the rule costs: a record of benchmarks/rule_resources.py "
+                         "(default: benchmarks/measured/rule_resources.json)")  # fmt: skip
     ap.add_argument("--out", type=Path, help="also write the estimate as JSON here")
     args = ap.parse_args(argv)
     if args.nodes < 1 or args.cores < 1:
@@ -142,7 +155,9 @@ def main(argv=None) -> int:
     config = yaml.safe_load(args.configfile.read_text())
     jobs, edges = job_graph(args.configfile, [])
     factor, how = level_factor(config)
-    costs, per_rule = job_costs(jobs, factor, args.small)
+    if not args.resources.is_file():
+        ap.error(f"--resources: {args.resources}: no such file")
+    costs, per_rule = job_costs(jobs, factor, args.small, args.resources)
     slots = args.nodes * args.cores
     critical, makespan = schedule(costs, edges, slots)
     counts = Counter(jobs.values())
@@ -160,6 +175,7 @@ def main(argv=None) -> int:
     if args.out:
         args.out.write_text(json.dumps({
             "configfile": str(args.configfile), "nodes": args.nodes, "cores": args.cores,
+            "resources": str(args.resources),
             "level_factor": factor, "level": how, "jobs": dict(counts),
             "seconds_per_job": per_rule, "core_hours": total / 3600,
             "critical_path_h": critical / 3600, "wall_h": makespan / 3600,

@@ -5,13 +5,17 @@
 Reads ``<study>/<condition>/benchmarks/*.tsv`` (Snakemake's benchmark files: wall seconds
 ``s`` and ``max_rss`` in MB per job) and writes, per rule, the jobs counted and the
 largest and median runtime and resident memory: what a cluster profile's ``runtime`` and
-``mem_mb`` are set from (with a margin, ``workflow/profiles/slurm``).
+``mem_mb`` are set from (with a margin, ``workflow/profiles/slurm``). A range job whose
+range is the same as another's (the best range equal to the ACC range) copies that run
+in a second: ``runtime_median_run_s`` is the median over the jobs that ran a coupled run
+(what a cost estimate takes for a study where every range runs).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import platform
 import statistics
@@ -28,13 +32,26 @@ def rule_of(stem: str) -> str:
     return RULES.get(stem.split("_")[0], stem)
 
 
-def collect(study: Path) -> dict[str, list[tuple[float, float]]]:
-    jobs: dict[str, list[tuple[float, float]]] = {}
+def ran_a_run(bench: Path) -> bool:
+    """Whether a job ran a coupled run of its own: not a range job that copied the run of
+    an equal range (``range.same_run_as`` in its summary)."""
+    parts = bench.stem.split("_")
+    if parts[0] != "range" or len(parts) < 3:
+        return True
+    summary = bench.parent.parent / "ranges" / parts[1] / "_".join(parts[2:]) / "summary.json"
+    if not summary.exists():
+        return True
+    return "same_run_as" not in json.loads(summary.read_text()).get("range", {})
+
+
+def collect(study: Path) -> dict[str, list[tuple[float, float, bool]]]:
+    jobs: dict[str, list[tuple[float, float, bool]]] = {}
     for path in sorted(study.glob("*/benchmarks/*.tsv")):
+        ran = ran_a_run(path)
         with open(path, newline="") as f:
             for row in csv.DictReader(f, delimiter="\t"):
                 rss = float(row["max_rss"]) if row["max_rss"] not in ("", "NA") else math.nan
-                jobs.setdefault(rule_of(path.stem), []).append((float(row["s"]), rss))
+                jobs.setdefault(rule_of(path.stem), []).append((float(row["s"]), rss, ran))
     return jobs
 
 
@@ -51,9 +68,11 @@ def main(argv: list[str] | None = None) -> int:
     for rule, values in sorted(jobs.items()):
         s = [v[0] for v in values]
         m = [v[1] for v in values if not math.isnan(v[1])]
+        run = [v[0] for v in values if v[2]]
         rows.append({
-            "rule": rule, "jobs": len(values),
+            "rule": rule, "jobs": len(values), "jobs_that_ran": len(run),
             "runtime_max_s": round(max(s), 1), "runtime_median_s": round(statistics.median(s), 1),
+            "runtime_median_run_s": round(statistics.median(run), 1) if run else None,
             "max_rss_max_mb": round(max(m), 1) if m else None,
             "max_rss_median_mb": round(statistics.median(m), 1) if m else None,
         })  # fmt: skip

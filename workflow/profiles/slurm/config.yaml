@@ -23,11 +23,14 @@ default-resources:
   mem_mb: 1000
   cpus_per_task: 1
 # Runtime (min) and memory (MB) from the default study's benchmark files
-# (benchmarks/measured/rule_resources.json, coarse level, d24c864, a 2-core machine):
-#   fsi        12 jobs, at most 314 s and 261 MB -> 60 min (about 11x: a slower node, a
-#              condition that needs its whole time.span) and 1000 MB (about 4x)
-#   warm_range  4 jobs, at most 165 s and 281 MB -> 30 min, 1000 MB
-#   acc_rank   24 jobs, at most 2.5 s and 164 MB -> 10 min, 500 MB
+# (benchmarks/measured/rule_resources.json: the default study with the rbf motion, which
+# costs the Laplacian's a step and holds a little more memory; coarse level, 3140270, an
+# idle 2-core machine):
+#   fsi        12 jobs, at most 323 s and 291 MB -> 60 min (about 11x: a slower node, a
+#              condition that needs its whole time.span) and 1000 MB (about 3.4x)
+#   warm_range  4 jobs (2 ran a coupled run, 2 copied an equal range's), at most 167 s and
+#              310 MB -> 30 min, 1000 MB
+#   acc_rank   24 jobs, at most 4.1 s and 161 MB -> 10 min, 500 MB
 #   designs, robust (measured by hand, /usr/bin/time, 1e4c4ed+, the default study's
 #              records, a 2-core machine shared with a 2-rank fluid run): designs 26 s
 #              and 540 MB a condition -> 10 min, 2000 MB; robust 117 s and 234 MB for 12
