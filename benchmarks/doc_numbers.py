@@ -54,12 +54,14 @@ def study_summary() -> str:
     done = [r for r in rows if r["state"] == "limit cycle"]
     checked = sum(int(r["checked_times"] or 0) for r in rows)
     c = wall["confirm"]
-    before = _load("study_flag_wall_9961823.json")
+    before = _load("study_flag_wall_d24c864.json")
     b_min, b_s = divmod(int(before["wall_s"]), 60)
     return (
         f"Measured on commit {wall['commit']} in a fresh clone, nothing else running on the "
-        f"2-core machine: **{minutes} min {seconds} s** (commit {before['commit']}'s study took "
-        f"{b_min} min {b_s} s on a slower machine: machines differ 2-3x), {wall['jobs']} jobs, "
+        f"2-core machine: **{minutes} min {seconds} s** (with the Laplacian motion, commit "
+        f"{before['commit']}'s study took {b_min} min {b_s} s on another machine: machines "
+        "differ 2-3x; side by side the two motions cost the same a step), "
+        f"{wall['jobs']} jobs, "
         f"{wall['idle_core_minutes']:g} of {wall['job_core_minutes']} core-minutes idle. "
         f"{len(done)} of {len(rows)} conditions on their limit cycles with "
         f"{sum(int(r['unconverged_steps']) for r in rows)} unconverged steps "
@@ -369,7 +371,7 @@ def cost_estimate() -> str:
             f"{e['core_hours']:.1f} core-hours, critical path {e['critical_path_h']:.2f} h, "
             f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores."
         )
-    flag = _load("study_flag_rbf_wall.json")
+    flag = _load("study_flag_wall.json")
     lines.append(
         f"- measured, the default study (with the rbf motion) on 2 cores: "
         f"{flag['wall_s'] / 3600:.2f} h wall, {flag['job_core_minutes'] / 60:.2f} core-hours of "
@@ -420,7 +422,7 @@ def motion_study() -> str:
     side, and the accuracy study's levels with each (compare_studies.py, compare_runs.py,
     motion_levels.py)."""
     rows = [r for r in _load("study_flag_rbf.json")["rows"] if "steps_base" in r]
-    wall = _load("study_flag_rbf_wall.json")
+    wall = _load("study_flag_wall.json")
     pair = {r["run"]: r for r in _load("mesh_motion_cost_pair.json")}
     lap, rbf = pair["pair_lap"], pair["pair_rbf"]
 

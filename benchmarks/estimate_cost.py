@@ -75,6 +75,19 @@ def level_factor(config: dict) -> tuple[float, str]:
     return factor, how
 
 
+def unmeasured_settings(config: dict) -> list[str]:
+    """The study level's settings (other than the step, which the factor scales) that
+    differ from those of the measured level of the same name (config/accuracy.yaml's):
+    what the per-step cost of the record does not cover."""
+    level = config["accuracy"]
+    measured = yaml.safe_load((ROOT / "config/accuracy.yaml").read_text())["accuracy_levels"]
+    ours = {k: v for k, v in config["accuracy_levels"][level].items() if k != "fluid.dt"}
+    theirs = {k: v for k, v in measured.get(level, {}).items() if k != "fluid.dt"}
+    default = "the scene default"
+    return [f"{k}: {ours.get(k, default)} (measured with {theirs.get(k, default)})"
+            for k in sorted(set(ours) | set(theirs)) if ours.get(k) != theirs.get(k)]  # fmt: skip
+
+
 def job_costs(
     jobs: dict[int, str],
     factor: float,
@@ -155,6 +168,7 @@ def main(argv=None) -> int:
     config = yaml.safe_load(args.configfile.read_text())
     jobs, edges = job_graph(args.configfile, [])
     factor, how = level_factor(config)
+    unmeasured = unmeasured_settings(config)
     if not args.resources.is_file():
         ap.error(f"--resources: {args.resources}: no such file")
     costs, per_rule = job_costs(jobs, factor, args.small, args.resources)
@@ -167,6 +181,10 @@ def main(argv=None) -> int:
         if rule != "all":
             hours = n * per_rule[rule] / 3600
             print(f"  {rule:15s} {n:4d} jobs x {per_rule[rule]:8.1f} s = {hours:8.2f} core-h")
+    if unmeasured:
+        print(f"WARNING: level {config['accuracy']} differs from the measured level in "
+              f"{'; '.join(unmeasured)}: its cost a step is not measured, so the estimate "
+              "takes the measured level's (it is low where these are tighter)")  # fmt: skip
     print(f"core-hours: {total / 3600:.1f}")
     print(f"critical path: {critical / 3600:.2f} h")
     print(f"wall on {args.nodes} node(s) of {args.cores} cores: {makespan / 3600:.2f} h "
@@ -175,7 +193,7 @@ def main(argv=None) -> int:
     if args.out:
         args.out.write_text(json.dumps({
             "configfile": str(args.configfile), "nodes": args.nodes, "cores": args.cores,
-            "resources": str(args.resources),
+            "resources": str(args.resources), "unmeasured_settings": unmeasured,
             "level_factor": factor, "level": how, "jobs": dict(counts),
             "seconds_per_job": per_rule, "core_hours": total / 3600,
             "critical_path_h": critical / 3600, "wall_h": makespan / 3600,

@@ -8,12 +8,14 @@ The slice is ``config/paper.yaml`` cut to one condition and a few ranges of each
    full paper study: 1 node of this machine's cores);
 2. starts a one-node SLURM on this machine (``tests/cluster/start_slurm.sh``);
 3. runs the slice through ``workflow/profiles/slurm``, one sbatch job a rule job;
-4. reads every job's elapsed time and CPUs from SLURM's completion log (``sacct
-   --completion``) and the rule of each job from Snakemake's log;
+4. reads every job's elapsed time and CPUs from SLURM's completion log (the file that
+   ``sacct --completion`` reads) and the rule of each job from Snakemake's log;
 5. stops SLURM, and writes the measured cost beside the estimate (JSON and CSV): core-hours
    and seconds a job, per rule and in all, and the wall time of the workflow.
 
-Nothing else should run on the machine meanwhile: the estimate counts one core a job.
+Nothing else should run on the machine meanwhile: the estimate counts one core a job. A
+slice stopped before its end (or ``--collect DIR`` of one) is recorded with the jobs that
+completed: compare its rules' seconds a job.
 """
 
 from __future__ import annotations
@@ -26,7 +28,6 @@ import re
 import subprocess
 import sys
 import tempfile
-import time
 from collections import defaultdict
 from datetime import datetime
 from pathlib import Path
@@ -52,29 +53,19 @@ def slice_config(condition: str, coverages: list[float], x_mid: list[float]) -> 
     return config
 
 
-def _seconds(elapsed: str) -> float:
-    """SLURM's [D-]HH:MM:SS (or MM:SS) as seconds."""
-    days, _, clock = elapsed.rpartition("-")
-    parts = [float(p) for p in clock.split(":")]
-    while len(parts) < 3:
-        parts.insert(0, 0.0)
-    h, m, s = parts
-    return ((float(days) if days else 0.0) * 24 + h) * 3600 + m * 60 + s
-
-
-def completed_jobs(env: dict) -> dict[str, dict]:
-    """SLURM's finished jobs: job id -> state, CPUs and elapsed seconds."""
-    out = subprocess.run(
-        ["sacct", "--completion", "--parsable2", "--format=JobID,State,AllocCPUS,Elapsed"],
-        capture_output=True, text=True, env=env, check=True,
-    ).stdout.splitlines()  # fmt: skip
-    head = out[0].split("|")
-    rows = [dict(zip(head, line.split("|"), strict=False)) for line in out[1:] if line]
-    return {
-        r["JobID"]: {"state": r["State"], "cpus": int(r["AllocCPUS"]),
-                     "seconds": _seconds(r["Elapsed"])}
-        for r in rows
-    }  # fmt: skip
+def completed_jobs(jobcomp: Path) -> dict[str, dict]:
+    """SLURM's finished jobs, from its completion log (``JobCompType=jobcomp/filetxt``, what
+    ``sacct --completion`` reads): job id -> state, CPUs, elapsed seconds, start and end."""
+    jobs = {}
+    for line in jobcomp.read_text().splitlines():
+        f = dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
+        if "JobId" not in f:
+            continue
+        start, end = (datetime.fromisoformat(f[k]) for k in ("StartTime", "EndTime"))
+        jobs[f["JobId"]] = {"state": f["JobState"], "cpus": int(f["ProcCnt"]),
+                            "seconds": (end - start).total_seconds(),
+                            "start": f["StartTime"], "end": f["EndTime"]}  # fmt: skip
+    return jobs
 
 
 def submitted_rules(log: str) -> dict[str, str]:
@@ -89,22 +80,66 @@ def submitted_rules(log: str) -> dict[str, str]:
 
 
 def measured_cost(rules: dict[str, str], jobs: dict[str, dict]) -> dict[str, dict]:
-    """Per rule: jobs, mean seconds a job, core-hours (elapsed x CPUs), the states seen."""
-    per = defaultdict(lambda: {"jobs": 0, "seconds": 0.0, "core_s": 0.0, "states": set()})
+    """Per rule: jobs that completed, mean seconds a job, core-hours (elapsed x CPUs), and
+    the jobs that ended otherwise (cancelled when the slice was stopped, failed)."""
+    per = defaultdict(lambda: {"jobs": 0, "seconds": 0.0, "core_s": 0.0, "other": []})
     for jid, rule in rules.items():
         job = jobs.get(jid)
-        if job is None:
-            raise SystemExit(f"SLURM job {jid} ({rule}) is not in the completion log")
         row = per[rule]
+        if job is None or job["state"] != "COMPLETED":
+            row["other"].append(f"{jid}: {job['state'] if job else 'not ended'}")
+            continue
         row["jobs"] += 1
         row["seconds"] += job["seconds"]
         row["core_s"] += job["seconds"] * job["cpus"]
-        row["states"].add(job["state"])
     return {
-        rule: {"jobs": r["jobs"], "seconds_per_job": r["seconds"] / r["jobs"],
-               "core_hours": r["core_s"] / 3600, "states": sorted(r["states"])}
+        rule: {"jobs": r["jobs"],
+               "seconds_per_job": r["seconds"] / r["jobs"] if r["jobs"] else None,
+               "core_hours": r["core_s"] / 3600, "not_completed": r["other"]}
         for rule, r in per.items()
     }  # fmt: skip
+
+
+def collect(work: Path) -> dict:
+    """The record of a slice run in ``work`` (finished or stopped): its estimate, and what
+    SLURM's completion log and Snakemake's log say it cost."""
+    config = yaml.safe_load((work / "paper_slice.yaml").read_text())
+    estimate = json.loads((work / "estimate.json").read_text())
+    text = (work / "snakemake.log").read_text()
+    jobs = completed_jobs(work / "slurm/jobcomp.log")
+    per_rule = measured_cost(submitted_rules(text), jobs)
+    complete = "steps (100%) done" in text
+    times = [datetime.fromisoformat(j[k]) for j in jobs.values() for k in ("start", "end")]
+    wall_h = (max(times) - min(times)).total_seconds() / 3600 if times else 0.0
+    core_h = sum(r["core_hours"] for r in per_rule.values())
+    per_job = {rule: {"measured_s": r["seconds_per_job"],
+                      "estimated_s": estimate["seconds_per_job"].get(rule),
+                      "ratio": (r["seconds_per_job"] / estimate["seconds_per_job"][rule]
+                                if r["seconds_per_job"] and estimate["seconds_per_job"].get(rule)
+                                else None)}
+               for rule, r in per_rule.items()}  # fmt: skip
+    record = {
+        "when": datetime.now().isoformat(timespec="seconds"),
+        "commit": subprocess.run(
+            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+        ).stdout.strip(),  # fmt: skip
+        "machine": f"{os.cpu_count()} cores, one-node SLURM on this machine",
+        "complete": complete,
+        "slice": {
+            "condition": next(iter(config["conditions"])),
+            "coverages": config["coverages"],
+            "x_mid": config["x_mid"],
+            "config": config,
+        },  # fmt: skip
+        "estimate": estimate,
+        "measured": {"core_hours": core_h, "wall_h": wall_h, "per_rule": per_rule},
+        "per_job_measured_to_estimate": per_job,
+    }
+    if complete:
+        record["ratio_measured_to_estimate"] = {
+            "core_hours": core_h / estimate["core_hours"], "wall": wall_h / estimate["wall_h"],
+        }  # fmt: skip
+    return record
 
 
 def run(args) -> dict:
@@ -119,7 +154,6 @@ def run(args) -> dict:
          str(configfile), "--nodes", "1", "--cores", str(cores), "--out", str(estimate_json)],
         check=True,
     )  # fmt: skip
-    estimate = json.loads(estimate_json.read_text())
     state = work / "slurm"
     up = subprocess.run([str(START), str(state), PARTITION], capture_output=True, text=True)
     if up.returncode != 0:
@@ -130,7 +164,6 @@ def run(args) -> dict:
     log_path = work / "snakemake.log"
     try:
         print(f"paper slice in {work}: snakemake log {log_path}", flush=True)
-        t0 = time.monotonic()
         with open(log_path, "w") as log:
             proc = subprocess.run(
                 [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
@@ -138,47 +171,25 @@ def run(args) -> dict:
                  "--configfile", str(configfile), "--jobs", str(cores)],
                 cwd=work, stdout=log, stderr=subprocess.STDOUT, env=env,
             )  # fmt: skip
-        wall = time.monotonic() - t0
-        text = log_path.read_text()
-        if proc.returncode != 0:
-            raise SystemExit(f"the slice failed (exit {proc.returncode}):\n{text[-3000:]}")
-        per_rule = measured_cost(submitted_rules(text), completed_jobs(env))
     finally:
         subprocess.run([str(START), "--stop", str(state)], check=False)
-    core_h = sum(r["core_hours"] for r in per_rule.values())
-    return {
-        "when": datetime.now().isoformat(timespec="seconds"),
-        "commit": subprocess.run(
-            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-        ).stdout.strip(),  # fmt: skip
-        "machine": f"{cores} cores, one-node SLURM on this machine",
-        "slice": {
-            "condition": args.condition,
-            "coverages": args.coverages,
-            "x_mid": args.x_mid,
-            "config": config,
-        },  # fmt: skip
-        "estimate": estimate,
-        "measured": {"core_hours": core_h, "wall_h": wall / 3600, "per_rule": per_rule},
-        "ratio_measured_to_estimate": {
-            "core_hours": core_h / estimate["core_hours"],
-            "wall": wall / 3600 / estimate["wall_h"],
-        },
-    }
+    if proc.returncode != 0:
+        print(f"the slice ended with exit {proc.returncode} (stopped, or a job failed): "
+              "recording the jobs that completed", file=sys.stderr)  # fmt: skip
+    return collect(work)
 
 
 def write(record: dict, out: Path) -> None:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.with_suffix(".json").write_text(json.dumps(record, indent=1) + "\n")
-    est = record["estimate"]
     with open(out.with_suffix(".csv"), "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["rule", "jobs", "measured_s_per_job", "estimated_s_per_job",
-                    "measured_core_h", "estimated_core_h"])  # fmt: skip
+        w.writerow(["rule", "jobs_completed", "measured_s_per_job", "estimated_s_per_job",
+                    "ratio", "not_completed"])  # fmt: skip
         for rule, r in sorted(record["measured"]["per_rule"].items()):
-            e = est["seconds_per_job"].get(rule, 0.0)
-            w.writerow([rule, r["jobs"], f"{r['seconds_per_job']:.1f}", f"{e:.1f}",
-                        f"{r['core_hours']:.4f}", f"{r['jobs'] * e / 3600:.4f}"])  # fmt: skip
+            q = record["per_job_measured_to_estimate"][rule]
+            w.writerow([rule, r["jobs"], q["measured_s"], q["estimated_s"], q["ratio"],
+                        " ".join(r["not_completed"])])  # fmt: skip
 
 
 def main(argv=None) -> int:
@@ -193,15 +204,26 @@ def main(argv=None) -> int:
     ap.add_argument("--x-mid", type=float, nargs="+", default=[0.5, 0.6],
                     help="length study centres, m (default: 0.5 0.6)")  # fmt: skip
     ap.add_argument("--work", type=Path, default=None, help="where the slice runs (a temp dir)")
+    ap.add_argument("--collect", type=Path, metavar="SLICE_DIR",
+                    help="only record a slice already run (or stopped) in SLICE_DIR")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="record path, without suffix")
     args = ap.parse_args(argv)
-    record = run(args)
+    if args.collect is not None and not (args.collect / "snakemake.log").is_file():
+        ap.error(f"--collect: {args.collect} holds no slice (no snakemake.log)")
+    record = collect(args.collect) if args.collect else run(args)
     write(record, args.out)
+    for rule, q in sorted(record["per_job_measured_to_estimate"].items()):
+        if q["ratio"] is not None:
+            print(f"{rule:15s} {q['measured_s']:8.1f} s a job measured, {q['estimated_s']:8.1f} "
+                  f"estimated ({q['ratio']:.2f}x)")  # fmt: skip
     m, e = record["measured"], record["estimate"]
-    print(f"core-hours: measured {m['core_hours']:.3f}, estimated {e['core_hours']:.3f} "
-          f"({record['ratio_measured_to_estimate']['core_hours']:.2f}x)")  # fmt: skip
-    print(f"wall: measured {m['wall_h']:.3f} h, estimated {e['wall_h']:.3f} h "
-          f"({record['ratio_measured_to_estimate']['wall']:.2f}x)")  # fmt: skip
+    if record["complete"]:
+        r = record["ratio_measured_to_estimate"]
+        print(f"core-hours: measured {m['core_hours']:.3f}, estimated {e['core_hours']:.3f} "
+              f"({r['core_hours']:.2f}x); wall: {m['wall_h']:.3f} h against {e['wall_h']:.3f} h "
+              f"({r['wall']:.2f}x)")  # fmt: skip
+    else:
+        print("the slice did not finish: compare the rules' jobs above")
     return 0
 
 

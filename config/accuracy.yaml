@@ -6,6 +6,8 @@
 # start, `warm_start_from`). Every run's full-coverage psi is ranked in both electrode
 # studies, so each gives the frequency, tip amplitude, full-coverage and ACC-range voltage
 # and the ACC ranges; f_coarse and s_coarse also confirm their ACC and best ranges two-way.
+# The mesh moves with the scene's default, the Laplacian (the records' motion); the default
+# study's rbf: --config 'set={fluid.mesh_motion: rbf}' name=accuracy_rbf (mesh_motion_levels).
 #   snakemake --configfile config/accuracy.yaml --cores 2
 results: results
 name: accuracy

@@ -8,6 +8,10 @@ scene: config/scenes/paper_flag.yaml
 set:
   circuit.coupling: one_way
   circuit.resistance: 5.0e4
+  # our rbfBeamDisplacement (openfoam_cases/foam_lib, built by .ci/setup): the Laplacian's
+  # cost a step (mesh_motion_cost_pair.json), voltages 2.6-7.5 % higher on this level and
+  # nearer the mesh-converged ones (study_flag_rbf.*, mesh_motion_levels.*; docs/fluid-notes.md)
+  fluid.mesh_motion: rbf
   loads.pulse.force: 40.0   # 5 mm at the tip: 0.1 s less growth than 2 N (levers.json)
   time.end: 10.0            # no cap: time.span caps a run from where it starts
   time.span: 0.8

@@ -43,23 +43,37 @@ def test_the_cost_estimate_of_the_default_study_counts_its_jobs():
     assert "core-hours:" in run.stdout and "critical path:" in run.stdout
 
 
-def test_the_paper_slice_reads_slurms_times_and_snakemakes_rules():
+def test_the_paper_slice_reads_slurms_times_and_snakemakes_rules(tmp_path):
     sys.path.insert(0, str(ROOT / "benchmarks"))
-    from paper_slice import _seconds, measured_cost, slice_config, submitted_rules
+    from paper_slice import completed_jobs, measured_cost, slice_config, submitted_rules
 
-    assert _seconds("00:02:05") == 125.0
-    assert _seconds("1-00:00:01") == 86401.0
-    assert _seconds("03:07") == 187.0
+    jobcomp = tmp_path / "jobcomp.log"
+    jobcomp.write_text(
+        "JobId=17 UserId=root(0) Name=x JobState=COMPLETED Partition=p TimeLimit=60 "
+        "StartTime=2026-12-21T10:00:00 EndTime=2026-12-21T10:30:00 NodeList=vm NodeCnt=1 "
+        "ProcCnt=2 WorkDir=/w\n"
+        "JobId=18 UserId=root(0) Name=y JobState=COMPLETED Partition=p TimeLimit=30 "
+        "StartTime=2026-12-21T10:30:00 EndTime=2026-12-21T10:36:00 NodeList=vm NodeCnt=1 "
+        "ProcCnt=1 WorkDir=/w\n"
+        "JobId=19 UserId=root(0) Name=z JobState=CANCELLED Partition=p TimeLimit=30 "
+        "StartTime=2026-12-21T10:36:00 EndTime=2026-12-21T10:37:00 NodeList=vm NodeCnt=1 "
+        "ProcCnt=1 WorkDir=/w\n"
+    )  # fmt: skip
+    jobs = completed_jobs(jobcomp)
+    assert jobs["17"]["seconds"] == 1800.0 and jobs["17"]["cpus"] == 2
     log = ("rule fsi:\n    output: a\nSubmitted job 3 with external jobid '17'.\n"
            "Job 3 has been submitted with SLURM jobid 17 (log: x).\n"
            "rule warm_range:\nJob 5 has been submitted with SLURM jobid 18 (log: y).\n"
+           "rule warm_range:\nJob 6 has been submitted with SLURM jobid 19 (log: y).\n"
            "localrule all:\n")  # fmt: skip
     rules = submitted_rules(log)
-    assert rules == {"17": "fsi", "18": "warm_range"}
-    jobs = {"17": {"state": "COMPLETED", "cpus": 2, "seconds": 1800.0},
-            "18": {"state": "COMPLETED", "cpus": 1, "seconds": 360.0}}  # fmt: skip
+    assert rules == {"17": "fsi", "18": "warm_range", "19": "warm_range"}
     cost = measured_cost(rules, jobs)
     assert cost["fsi"]["core_hours"] == 1.0 and cost["warm_range"]["core_hours"] == 0.1
+    # the cancelled job is named, not counted
+    assert cost["warm_range"]["jobs"] == 1 and cost["warm_range"]["not_completed"] == [
+        "19: CANCELLED"
+    ]
     config = slice_config("v15p0_r20p0", [30.0], [0.5])
     assert list(config["conditions"]) == ["v15p0_r20p0"]
     assert config["set"]["circuit.coupling"] == "two_way"  # the paper study's own setting

@@ -161,7 +161,7 @@ def test_every_wall_holds_every_second_of_its_points(tmp_path, library, sliding)
         assert taken == (points + 1) // 2, name
 
 
-@pytest.mark.slow  # 1500 coupled steps from rest, about 7 min on 2 cores
+@pytest.mark.slow  # 1500 coupled steps from rest: 15 min beside another run
 def test_the_flag_at_20_m_s_passes_where_the_laplacian_stopped_with_a_valid_mesh(tmp_path, library):
     """The paper's flag at 20 m/s and 20 kg/m^3, coupled, from rest, with the rbf motion:
     with the stock Laplacian pimpleFoam stopped at 0.502 s at 1.11 rad of tip rotation
