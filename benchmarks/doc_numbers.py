@@ -380,16 +380,26 @@ def cost_estimate() -> str:
     )
     if (MEASURED / "paper_slice.json").exists():
         sl = _load("paper_slice.json")
-        m, e, r = sl["measured"], sl["estimate"], sl["ratio_measured_to_estimate"]
-        jobs = sum(v["jobs"] for v in m["per_rule"].values())
+        per = sl["per_job_measured_to_estimate"]
+        done = sl["measured"]["per_rule"]
+        parts = [f"{rule} {q['measured_s']:.0f} s a job against {q['estimated_s']:.0f} s "
+                 f"({q['ratio']:.2f}x, {done[rule]['jobs']} job(s))"
+                 for rule, q in sorted(per.items(), key=lambda kv: -(kv[1]["measured_s"] or 0))
+                 if q["ratio"] is not None and (q["measured_s"] or 0) > 60]  # fmt: skip
+        whole = ""
+        if sl["complete"]:
+            r = sl["ratio_measured_to_estimate"]
+            whole = (f"; in all {sl['measured']['core_hours']:.2f} core-hours and "
+                     f"{sl['measured']['wall_h']:.2f} h against {sl['estimate']['core_hours']:.2f}"
+                     f" and {sl['estimate']['wall_h']:.2f} h ({r['core_hours']:.2f}x, "
+                     f"{r['wall']:.2f}x)")  # fmt: skip
         lines.append(
-            f"- measured, a slice of the paper study through SLURM (`benchmarks/paper_slice.py`: "
-            f"{sl['slice']['condition']}, coverages {sl['slice']['coverages']}, centres "
-            f"{sl['slice']['x_mid']}, {jobs} sbatch jobs, commit {sl['commit']}): "
-            f"{m['core_hours']:.2f} core-hours and {m['wall_h']:.2f} h wall against the "
-            f"estimate's {e['core_hours']:.2f} and {e['wall_h']:.2f} h "
-            f"({100 * (r['core_hours'] - 1):+.0f} % and {100 * (r['wall'] - 1):+.0f} %): this "
-            "checks the costs."
+            f"- measured, a slice of the paper study through SLURM (`benchmarks/paper_slice.py`, "
+            f"{sl['slice']['condition']}, commit {sl['commit']}"
+            f"{'' if sl['complete'] else ', stopped after its first jobs'}): "
+            + "; ".join(parts)
+            + whole
+            + "."
         )
     return "\n".join(lines)
 

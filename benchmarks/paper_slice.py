@@ -72,7 +72,7 @@ def submitted_rules(log: str) -> dict[str, str]:
     """SLURM job id -> rule, from Snakemake's log ("rule NAME:" ... "SLURM jobid N")."""
     jobs, rule = {}, None
     for line in log.splitlines():
-        if m := re.match(r"\s*(?:local)?rule (\w+):", line):
+        if m := re.match(r"\s*(?:local)?(?:rule|checkpoint) (\w+):", line):
             rule = m.group(1)
         elif (m := re.search(r"submitted with SLURM jobid (\d+)", line)) and rule:
             jobs[m.group(1)] = rule

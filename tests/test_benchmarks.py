@@ -65,9 +65,10 @@ def test_the_paper_slice_reads_slurms_times_and_snakemakes_rules(tmp_path):
            "Job 3 has been submitted with SLURM jobid 17 (log: x).\n"
            "rule warm_range:\nJob 5 has been submitted with SLURM jobid 18 (log: y).\n"
            "rule warm_range:\nJob 6 has been submitted with SLURM jobid 19 (log: y).\n"
+           "checkpoint acc_rank:\nJob 7 has been submitted with SLURM jobid 20 (log: z).\n"
            "localrule all:\n")  # fmt: skip
     rules = submitted_rules(log)
-    assert rules == {"17": "fsi", "18": "warm_range", "19": "warm_range"}
+    assert rules == {"17": "fsi", "18": "warm_range", "19": "warm_range", "20": "acc_rank"}
     cost = measured_cost(rules, jobs)
     assert cost["fsi"]["core_hours"] == 1.0 and cost["warm_range"]["core_hours"] == 0.1
     # the cancelled job is named, not counted

@@ -3,9 +3,11 @@
 # One job per coupled run, one core each (pimpleFoam serial); to run pimpleFoam on N MPI
 # ranks in a job, give the rule N threads and cores: set-threads {fsi: N} and
 # cpus_per_task: N under its set-resources (tests/cluster/test_slurm.py runs a 2-rank job,
-# cancels it and resumes it on 1 rank). 2 ranks gave 1.4x on the coarse level (4416 cells)
-# and 1.8x on finer (35360; benchmarks/measured/mpi_speedup.json): ranks pay where each
-# holds many cells, so the default study stays serial and the finer levels take 2 or more.
+# cancels it and resumes it on 1 rank). 2 ranks gave 1.4x on the coarse level (4416 cells),
+# 1.8x on fine (17664) and on finer (35360; benchmarks/measured/mpi_speedup.json): ranks pay
+# where each holds many cells, so the default study stays serial and the finer levels take
+# 2 or more (a node gives a decomposed job whole cores: a third process on 2 cores slowed a
+# 2-rank run 3-4x).
 # Set slurm_account / slurm_partition for your site.
 executor: slurm
 # job states from squeue: sacct needs the site's accounting database (slurmdbd); squeue
