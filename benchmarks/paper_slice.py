@@ -48,6 +48,11 @@ def slice_config(condition: str, coverages: list[float], x_mid: list[float]) -> 
             f"({', '.join(config['conditions'])})"
         )
     config["conditions"] = {condition: config["conditions"][condition]}
+    # one condition: its warm-start source is not in the slice, so it runs from rest
+    config.pop("warm_start_from", None)
+    scale = config.pop("time_step_scale", {}).get(condition)
+    if scale is not None:
+        config["time_step_scale"] = {condition: scale}
     config["scene"] = str(ROOT / config["scene"])
     config.update(name="paper_slice", coverages=coverages, x_mid=x_mid)
     return config

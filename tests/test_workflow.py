@@ -57,6 +57,20 @@ def test_dry_run_job_counts(name, tmp_path):
         assert "fsi" not in counts and "warm_range" not in counts
 
 
+def test_the_paper_study_is_the_default_study_with_every_range_two_way():
+    """Its levels, steps, warm starts and scene settings are the default study's: so its
+    jobs cost what the default study's measured jobs cost (benchmarks/estimate_cost.py),
+    and the accuracy study's error bands hold for it."""
+    default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    assert paper["set"].pop("circuit.coupling") == "two_way"
+    assert default["set"].pop("circuit.coupling") == "one_way"
+    for key in ("name", "confirm"):
+        default.pop(key, None)
+        paper.pop(key, None)
+    assert paper == default
+
+
 def _priorities(output: str, rule: str) -> dict[str, float]:
     """Each job of ``rule`` in a dry run: its condition and priority."""
     jobs = re.findall(
