@@ -3,20 +3,27 @@ on K nodes of C cores, from the study's job graph and the measured cost of each 
 
     python benchmarks/estimate_cost.py --configfile config/paper.yaml --nodes 4 --cores 32
 
-The job graph is Snakemake's own (``--d3dag`` of a dry run in an empty folder: every job
-the study needs). Each job's cost comes from a record, never a guess written here:
+The job graph is Snakemake's own (``--dag`` of a dry run in an empty folder: every job
+the study needs, with its condition). Each job's cost comes from a record, never a guess
+written here:
 
-- ``fsi`` and ``warm_range``: the median job of the default study
-  (``benchmarks/measured/rule_resources.json``, or ``--resources``; coarse level, 4e-4 s;
-  for ``warm_range`` the jobs that ran a coupled run, not those that copied an equal
-  range's), scaled to the
-  study's level by the accuracy study's core-seconds per simulated period
-  (``accuracy_runs.json``: each level's run from rest at its own step) and by that
-  step over the study's step;
+- ``fsi`` and ``warm_range``: steps times seconds a step, from the default study's
+  coupled runs (``benchmarks/measured/rule_resources.json``, or ``--resources``; coarse
+  level). The seconds a step are the condition's own (its ``fsi`` job; its range jobs for
+  ``warm_range``). The steps are the condition's own where the record started it the same
+  way (from rest, or warm from a neighbour's limit cycle); otherwise the median steps of
+  the record's starts of that kind at the same step size (a slice of one condition runs
+  from rest what the default study warm-starts). A condition the record lacks takes the
+  median job of its kind. Another level is scaled by the accuracy study's core-seconds
+  per simulated period (``accuracy_runs.json``: each level's run from rest at its own
+  step) and by that step over the study's step;
 - ``acc_rank``, ``designs``, ``robust``: their measured times (the same record, or the
   figures below with their source);
 - every other rule (scene checks, figures, tables, the report): seconds; the estimate
-  counts them at ``--small`` seconds each and says how many there are.
+  counts them at ``--small`` seconds each and says how many there are;
+- on a scheduler (``--job-start``), every job also starts Snakemake itself before its
+  rule runs: ``--job-start dag`` counts the time that this machine takes to build the
+  study's job graph, measured by the estimate's own dry run.
 
 The wall time is a list schedule of the graph on ``K * C`` one-core slots, longest
 remaining path first (``two_way_ranges`` and ``gather`` wait for their inputs as in the
@@ -28,9 +35,12 @@ from __future__ import annotations
 import argparse
 import heapq
 import json
+import re
+import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -43,19 +53,30 @@ MEASURED = ROOT / "benchmarks/measured"
 MEASURED_BY_HAND_S = {"designs": 26.0, "robust": 117.0}
 
 
-def job_graph(configfile: Path, extra: list[str]) -> tuple[dict[int, str], list[tuple[int, int]]]:
-    """Jobs (id -> rule) and edges (needed, needing) of the whole study."""
+Jobs = dict[int, tuple[str, dict]]  # job id -> (rule, wildcards)
+
+
+def job_graph(configfile: Path, extra: list[str]) -> tuple[Jobs, list, float]:
+    """Jobs (id -> rule, wildcards), edges (needed, needing), and the dry run's seconds.
+
+    The wildcards are those that tell a rule's jobs apart (Snakemake's ``--dag`` labels);
+    a study of one condition names none."""
     with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
         proc = subprocess.run(
             [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--configfile",
-             str(configfile.resolve()), "--d3dag", *extra],
+             str(configfile.resolve()), "--dag", *extra],
             cwd=tmp, capture_output=True, text=True,
         )  # fmt: skip
+        seconds = time.perf_counter() - t0
     if proc.returncode != 0:
-        raise SystemExit(f"snakemake --d3dag failed:\n{proc.stderr[-2000:]}")
-    dag = json.loads(proc.stdout[proc.stdout.index("{") :])
-    jobs = {n["id"]: n["value"]["rule"] for n in dag["nodes"]}
-    return jobs, [(e["u"], e["v"]) for e in dag["edges"]]
+        raise SystemExit(f"snakemake --dag failed:\n{proc.stderr[-2000:]}")
+    jobs = {}
+    for m in re.finditer(r'^\s*(\d+)\[label = "([^"]*)"', proc.stdout, re.M):
+        rule, *pairs = m.group(2).split("\\n")
+        jobs[int(m.group(1))] = (rule, dict(p.split(": ", 1) for p in pairs))
+    edges = [(int(u), int(v)) for u, v in re.findall(r"^\s*(\d+) -> (\d+)", proc.stdout, re.M)]
+    return jobs, edges, seconds
 
 
 def level_factor(config: dict) -> tuple[float, str]:
@@ -77,10 +98,10 @@ def level_factor(config: dict) -> tuple[float, str]:
 
 def unmeasured_settings(config: dict) -> list[str]:
     """The study level's settings (other than the step, which the factor scales) that
-    differ from those of the measured level of the same name (config/accuracy.yaml's):
-    what the per-step cost of the record does not cover."""
+    differ from those of the measured level of the same name (the default study's, whose
+    jobs the record holds): what the per-step cost of the record does not cover."""
     level = config["accuracy"]
-    measured = yaml.safe_load((ROOT / "config/accuracy.yaml").read_text())["accuracy_levels"]
+    measured = yaml.safe_load((ROOT / "config/config.yaml").read_text())["accuracy_levels"]
     ours = {k: v for k, v in config["accuracy_levels"][level].items() if k != "fluid.dt"}
     theirs = {k: v for k, v in measured.get(level, {}).items() if k != "fluid.dt"}
     default = "the scene default"
@@ -88,30 +109,55 @@ def unmeasured_settings(config: dict) -> list[str]:
             for k in sorted(set(ours) | set(theirs)) if ours.get(k) != theirs.get(k)]  # fmt: skip
 
 
+def coupled_seconds(rule: str, condition: str | None, start: str, runs: list[dict]) -> float | None:
+    """One coupled job at the record's level: steps times the condition's seconds a step
+    (the module's docstring says which steps); None where the record has no run of it."""
+    own = [r for r in runs if r["rule"] == rule and r["condition"] == condition]
+    if not own:
+        return None
+    per_step = statistics.median(r["seconds"] / r["steps"] for r in own)
+    steps = [r["steps"] for r in own if r["start"] == start]
+    if not steps:  # started the other way in the record: its kind's steps at this step
+        steps = [r["steps"] for r in runs if r["rule"] == rule and r["start"] == start
+                 and r["dt_s"] == own[0]["dt_s"]] or [r["steps"] for r in own]  # fmt: skip
+    return statistics.median(steps) * per_step
+
+
 def job_costs(
-    jobs: dict[int, str],
+    jobs: Jobs,
+    config: dict,
     factor: float,
     small: float,
     resources: Path = MEASURED / "rule_resources.json",
-) -> tuple[dict[int, float], dict]:
+    job_start: float = 0.0,
+) -> tuple[dict[int, float], dict[str, float]]:
+    """Seconds of each job, and the mean seconds a job of each rule."""
     rec = json.loads(resources.read_text())
     # a range job that copied an equal range's run took a second: the jobs that ran one
     median = {
         r["rule"]: r.get("runtime_median_run_s") or r["runtime_median_s"] for r in rec["rows"]
     }
-    per_rule = {}
-    for rule in set(jobs.values()):
+    runs = rec.get("runs", [])
+    conditions = list(config["conditions"])
+    warm_from = config.get("warm_start_from", {})
+    costs = {}
+    for j, (rule, wildcards) in jobs.items():
         if rule in ("fsi", "warm_range"):
-            per_rule[rule] = median[rule] * factor
+            cond = wildcards.get("condition", conditions[0] if len(conditions) == 1 else None)
+            warm = rule == "warm_range" or warm_from.get(cond) in conditions
+            own = coupled_seconds(rule, cond, "warm" if warm else "rest", runs)
+            seconds = (own if own is not None else median[rule]) * factor
         elif rule in median:
-            per_rule[rule] = median[rule]
+            seconds = median[rule]
         elif rule in MEASURED_BY_HAND_S:
-            per_rule[rule] = MEASURED_BY_HAND_S[rule]
-        elif rule == "all":
-            per_rule[rule] = 0.0
+            seconds = MEASURED_BY_HAND_S[rule]
         else:
-            per_rule[rule] = small
-    return {j: per_rule[r] for j, r in jobs.items()}, per_rule
+            seconds = small
+        costs[j] = 0.0 if rule == "all" else seconds + job_start  # `all` runs in Snakemake
+    by_rule = defaultdict(list)
+    for j, (rule, _) in jobs.items():
+        by_rule[rule].append(costs[j])
+    return costs, {rule: statistics.fmean(c) for rule, c in by_rule.items()}
 
 
 def schedule(costs: dict[int, float], edges, slots: int) -> tuple[float, float]:
@@ -161,22 +207,36 @@ def main(argv=None) -> int:
     ap.add_argument("--resources", type=Path, default=MEASURED / "rule_resources.json",
                     help="the rule costs: a record of benchmarks/rule_resources.py "
                          "(default: benchmarks/measured/rule_resources.json)")  # fmt: skip
+    ap.add_argument("--job-start", default="0", metavar="SECONDS|dag",
+                    help="seconds a job spends starting on a scheduler before its rule runs "
+                         "(each cluster job starts Snakemake); 'dag': this machine's time "
+                         "to build the study's job graph, measured here (default: 0, a "
+                         "local run)")  # fmt: skip
     ap.add_argument("--out", type=Path, help="also write the estimate as JSON here")
     args = ap.parse_args(argv)
     if args.nodes < 1 or args.cores < 1:
         ap.error("--nodes and --cores: at least 1")
     config = yaml.safe_load(args.configfile.read_text())
-    jobs, edges = job_graph(args.configfile, [])
-    factor, how = level_factor(config)
-    unmeasured = unmeasured_settings(config)
     if not args.resources.is_file():
         ap.error(f"--resources: {args.resources}: no such file")
-    costs, per_rule = job_costs(jobs, factor, args.small, args.resources)
+    if args.job_start != "dag":
+        try:
+            job_start = float(args.job_start)
+        except ValueError:
+            ap.error(f"--job-start: {args.job_start!r}: seconds, or 'dag'")
+    jobs, edges, dag_s = job_graph(args.configfile, [])
+    if args.job_start == "dag":
+        job_start = dag_s
+    factor, how = level_factor(config)
+    unmeasured = unmeasured_settings(config)
+    costs, per_rule = job_costs(jobs, config, factor, args.small, args.resources, job_start)
     slots = args.nodes * args.cores
     critical, makespan = schedule(costs, edges, slots)
-    counts = Counter(jobs.values())
+    counts = Counter(rule for rule, _ in jobs.values())
     total = sum(costs.values())
     print(f"{args.configfile}: {len(jobs) - counts.get('all', 0)} jobs; {how}")
+    if job_start:
+        print(f"each job also {job_start:.1f} s to start on the scheduler")
     for rule, n in sorted(counts.items(), key=lambda kv: -kv[1] * per_rule[kv[0]]):
         if rule != "all":
             hours = n * per_rule[rule] / 3600
@@ -194,6 +254,7 @@ def main(argv=None) -> int:
         args.out.write_text(json.dumps({
             "configfile": str(args.configfile), "nodes": args.nodes, "cores": args.cores,
             "resources": str(args.resources), "unmeasured_settings": unmeasured,
+            "job_start_s": job_start,
             "level_factor": factor, "level": how, "jobs": dict(counts),
             "seconds_per_job": per_rule, "core_hours": total / 3600,
             "critical_path_h": critical / 3600, "wall_h": makespan / 3600,

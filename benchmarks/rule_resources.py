@@ -9,6 +9,11 @@ largest and median runtime and resident memory: what a cluster profile's ``runti
 range is the same as another's (the best range equal to the ACC range) copies that run
 in a second: ``runtime_median_run_s`` is the median over the jobs that ran a coupled run
 (what a cost estimate takes for a study where every range runs).
+
+The record also lists each coupled run (``runs``: the ``fsi`` and ``warm_range`` jobs that
+ran one) with its condition, start (from rest, or warm from another run), steps and step:
+a cost estimate counts a job of another study as steps times this condition's seconds a
+step, and a start from rest as the steps of this study's starts from rest.
 """
 
 from __future__ import annotations
@@ -44,6 +49,30 @@ def ran_a_run(bench: Path) -> bool:
     return "same_run_as" not in json.loads(summary.read_text()).get("range", {})
 
 
+def coupled_runs(study: Path) -> list[dict]:
+    """Every job that ran a coupled run: rule, condition, start, wall seconds, steps, step."""
+    runs = []
+    for bench in sorted(study.glob("*/benchmarks/*.tsv")):
+        rule, parts = rule_of(bench.stem), bench.stem.split("_")
+        if rule not in ("fsi", "warm_range") or not ran_a_run(bench):
+            continue
+        cond = bench.parent.parent
+        run = cond / "fsi" if rule == "fsi" else cond / "ranges" / parts[1] / "_".join(parts[2:])
+        summary = json.loads((run / "summary.json").read_text())
+        steps = summary.get("fluid_timings", {}).get("steps")
+        warm = summary.get("warm_start")
+        if not steps or (rule == "fsi" and summary.get("resumed_from")):
+            continue  # a resumed job's wall time is not its steps'
+        with open(bench, newline="") as f:
+            seconds = float(next(csv.DictReader(f, delimiter="\t"))["s"])
+        runs.append({
+            "rule": rule, "condition": cond.name, "start": "warm" if warm else "rest",
+            "seconds": round(seconds, 1), "steps": steps,
+            "dt_s": json.loads((run / "scene.json").read_text())["fluid"]["dt"],
+        })  # fmt: skip
+    return runs
+
+
 def collect(study: Path) -> dict[str, list[tuple[float, float, bool]]]:
     jobs: dict[str, list[tuple[float, float, bool]]] = {}
     for path in sorted(study.glob("*/benchmarks/*.tsv")):
@@ -76,7 +105,8 @@ def main(argv: list[str] | None = None) -> int:
             "max_rss_max_mb": round(max(m), 1) if m else None,
             "max_rss_median_mb": round(statistics.median(m), 1) if m else None,
         })  # fmt: skip
-    write_rows(args.out, rows, study=str(args.study), machine=platform.node())
+    write_rows(args.out, rows, study=str(args.study), machine=platform.node(),
+               runs=coupled_runs(args.study))  # fmt: skip
     for r in rows:
         print(r)
     return 0

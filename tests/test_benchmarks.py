@@ -34,6 +34,26 @@ def test_the_cost_estimate_schedules_a_known_graph():
     assert schedule(costs, edges, 8) == (6.0, 6.0)
 
 
+def test_a_coupled_job_costs_its_steps_at_its_conditions_seconds_a_step():
+    """A condition the record warm-started (100 steps in 50 s: 0.5 s a step), run from
+    rest: the record's starts from rest at the same step take 300 and 500 steps (the one
+    at another step does not count), so 400 steps at 0.5 s."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from estimate_cost import coupled_seconds
+
+    def run(cond, start, seconds, steps, dt=4e-4):
+        return {"rule": "fsi", "condition": cond, "start": start, "seconds": seconds,
+                "steps": steps, "dt_s": dt}  # fmt: skip
+
+    runs = [run("a", "warm", 50.0, 100), run("b", "rest", 90.0, 300),
+            run("c", "rest", 200.0, 500), run("d", "rest", 10.0, 5000, dt=6.25e-4)]  # fmt: skip
+    assert coupled_seconds("fsi", "a", "rest", runs) == 200.0
+    assert coupled_seconds("fsi", "a", "warm", runs) == 50.0
+    assert coupled_seconds("fsi", "b", "rest", runs) == 90.0
+    assert coupled_seconds("fsi", "z", "rest", runs) is None  # not in the record
+    assert coupled_seconds("warm_range", "a", "warm", runs) is None
+
+
 def test_the_cost_estimate_of_the_default_study_counts_its_jobs():
     run = subprocess.run([sys.executable, "benchmarks/estimate_cost.py", "--nodes", "1",
                           "--cores", "2"], cwd=ROOT, capture_output=True, text=True,
