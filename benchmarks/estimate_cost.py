@@ -48,9 +48,11 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 MEASURED = ROOT / "benchmarks/measured"
-#: designs and robust, measured with /usr/bin/time on the default study's 12 records
-#: (1e4c4ed+, a 2-core machine shared with a 2-rank fluid run; see the SLURM profile)
+#: designs (a job a condition) and robust (one job over all 12 conditions), measured with
+#: /usr/bin/time on the default study's records (1e4c4ed+, a 2-core machine shared with a
+#: 2-rank fluid run; see the SLURM profile): robust counts a study's conditions
 MEASURED_BY_HAND_S = {"designs": 26.0, "robust": 117.0}
+ROBUST_CONDITIONS = 12
 
 
 Jobs = dict[int, tuple[str, dict]]  # job id -> (rule, wildcards)
@@ -112,6 +114,7 @@ def unmeasured_settings(config: dict) -> list[str]:
 def coupled_seconds(rule: str, condition: str | None, start: str, runs: list[dict]) -> float | None:
     """One coupled job at the record's level: steps times the condition's seconds a step
     (the module's docstring says which steps); None where the record has no run of it."""
+    runs = [r for r in runs if not r.get("copied")]
     own = [r for r in runs if r["rule"] == rule and r["condition"] == condition]
     if not own:
         return None
@@ -121,6 +124,18 @@ def coupled_seconds(rule: str, condition: str | None, start: str, runs: list[dic
         steps = [r["steps"] for r in runs if r["rule"] == rule and r["start"] == start
                  and r["dt_s"] == own[0]["dt_s"]] or [r["steps"] for r in own]  # fmt: skip
     return statistics.median(steps) * per_step
+
+
+def copied_share(range_name: str | None, runs: list[dict]) -> tuple[float, float]:
+    """How often the record's range jobs of this name (``acc``, ``best``, ...) copied an
+    equal range's run instead of running one, and the seconds of a copy: ``(share,
+    seconds)``; ``(0, 0)`` for a name the record has no job of."""
+    same = [r for r in runs if r["rule"] == "warm_range" and r.get("range")
+            and r["range"].split("/")[-1] == range_name]  # fmt: skip
+    copies = [r["seconds"] for r in same if r.get("copied")]
+    if not same:
+        return 0.0, 0.0
+    return len(copies) / len(same), (statistics.median(copies) if copies else 0.0)
 
 
 def job_costs(
@@ -147,8 +162,13 @@ def job_costs(
             warm = rule == "warm_range" or warm_from.get(cond) in conditions
             own = coupled_seconds(rule, cond, "warm" if warm else "rest", runs)
             seconds = (own if own is not None else median[rule]) * factor
+            if rule == "warm_range":  # the best range is mostly the ACC range: a copy
+                share, copy_s = copied_share(wildcards.get("range"), runs)
+                seconds = share * copy_s + (1.0 - share) * seconds
         elif rule in median:
             seconds = median[rule]
+        elif rule == "robust":
+            seconds = MEASURED_BY_HAND_S[rule] * len(conditions) / ROBUST_CONDITIONS
         elif rule in MEASURED_BY_HAND_S:
             seconds = MEASURED_BY_HAND_S[rule]
         else:
@@ -160,8 +180,11 @@ def job_costs(
     return costs, {rule: statistics.fmean(c) for rule, c in by_rule.items()}
 
 
-def schedule(costs: dict[int, float], edges, slots: int) -> tuple[float, float]:
-    """(critical path, list-schedule makespan) in seconds."""
+def schedule(
+    costs: dict[int, float], edges, slots: int, latency: float = 0.0
+) -> tuple[float, float]:
+    """(critical path, list-schedule makespan) in seconds; a job may start ``latency``
+    seconds after the last job it needs has ended (a scheduler's status poll)."""
     needs, needed_by = defaultdict(set), defaultdict(set)
     for u, v in edges:
         needs[v].add(u)
@@ -177,23 +200,34 @@ def schedule(costs: dict[int, float], edges, slots: int) -> tuple[float, float]:
                 ready.append(k)
     tail = {}  # longest path from a job to the end, itself included
     for j in reversed(order):
-        tail[j] = costs[j] + max((tail[k] for k in needed_by[j]), default=0.0)
+        later = max((latency + tail[k] for k in needed_by[j]), default=0.0)
+        tail[j] = costs[j] + later
     critical = max(tail.values())
     waiting = {j: len(needs[j]) for j in costs}
     queue = [(-tail[j], j) for j in costs if waiting[j] == 0]
     heapq.heapify(queue)
+    released: list = []  # (time a job may start, job): its inputs done, the poll not yet
     running, now, free = [], 0.0, slots
-    while queue or running:
+    while queue or running or released:
+        while released and released[0][0] <= now:
+            _, k = heapq.heappop(released)
+            heapq.heappush(queue, (-tail[k], k))
         while queue and free > 0:
             _, j = heapq.heappop(queue)
             heapq.heappush(running, (now + costs[j], j))
             free -= 1
-        now, j = heapq.heappop(running)
-        free += 1
-        for k in needed_by[j]:
-            waiting[k] -= 1
-            if waiting[k] == 0:
-                heapq.heappush(queue, (-tail[k], k))
+        upcoming = [t for t in (running[0][0] if running else None,
+                                released[0][0] if released else None) if t is not None]  # fmt: skip
+        if not upcoming:
+            break
+        now = min(upcoming)
+        while running and running[0][0] <= now:
+            _, j = heapq.heappop(running)
+            free += 1
+            for k in needed_by[j]:
+                waiting[k] -= 1
+                if waiting[k] == 0:
+                    heapq.heappush(released, (now + latency, k))
     return critical, now
 
 
@@ -212,6 +246,10 @@ def main(argv=None) -> int:
                          "(each cluster job starts Snakemake); 'dag': this machine's time "
                          "to build the study's job graph, measured here (default: 0, a "
                          "local run)")  # fmt: skip
+    ap.add_argument("--job-latency", type=float, default=0.0, metavar="SECONDS",
+                    help="seconds from a job's end to the start of a job that needs it: "
+                         "the scheduler's status poll (Snakemake's SLURM executor polls "
+                         "every 40 s at first; default: 0, a local run)")  # fmt: skip
     ap.add_argument("--out", type=Path, help="also write the estimate as JSON here")
     args = ap.parse_args(argv)
     if args.nodes < 1 or args.cores < 1:
@@ -231,12 +269,15 @@ def main(argv=None) -> int:
     unmeasured = unmeasured_settings(config)
     costs, per_rule = job_costs(jobs, config, factor, args.small, args.resources, job_start)
     slots = args.nodes * args.cores
-    critical, makespan = schedule(costs, edges, slots)
+    if args.job_latency < 0:
+        ap.error(f"--job-latency: {args.job_latency}: at least 0 s")
+    critical, makespan = schedule(costs, edges, slots, args.job_latency)
     counts = Counter(rule for rule, _ in jobs.values())
     total = sum(costs.values())
     print(f"{args.configfile}: {len(jobs) - counts.get('all', 0)} jobs; {how}")
-    if job_start:
-        print(f"each job also {job_start:.1f} s to start on the scheduler")
+    if job_start or args.job_latency:
+        print(f"each job also {job_start:.1f} s to start on the scheduler, and "
+              f"{args.job_latency:g} s from the end of the jobs it needs")  # fmt: skip
     for rule, n in sorted(counts.items(), key=lambda kv: -kv[1] * per_rule[kv[0]]):
         if rule != "all":
             hours = n * per_rule[rule] / 3600
@@ -254,7 +295,7 @@ def main(argv=None) -> int:
         args.out.write_text(json.dumps({
             "configfile": str(args.configfile), "nodes": args.nodes, "cores": args.cores,
             "resources": str(args.resources), "unmeasured_settings": unmeasured,
-            "job_start_s": job_start,
+            "job_start_s": job_start, "job_latency_s": args.job_latency,
             "level_factor": factor, "level": how, "jobs": dict(counts),
             "seconds_per_job": per_rule, "core_hours": total / 3600,
             "critical_path_h": critical / 3600, "wall_h": makespan / 3600,

@@ -5,7 +5,8 @@
 The slice is ``config/paper.yaml`` cut to one condition and a few ranges of each study
 (every range two-way, as in the paper study). The script
 1. estimates the slice's cost with ``estimate_cost.py`` (the same numbers that plan the
-   full paper study: 1 node of this machine's cores);
+   full paper study: 1 node of this machine's cores, each job starting Snakemake on the
+   scheduler, its successors waiting for the executor's status poll);
 2. starts a one-node SLURM on this machine (``tests/cluster/start_slurm.sh``);
 3. runs the slice through ``workflow/profiles/slurm``, one sbatch job a rule job;
 4. reads every job's elapsed time and CPUs from SLURM's completion log (the file that
@@ -37,6 +38,9 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "tests/cluster/start_slurm.sh"
 PARTITION = "pehslice"
+#: Snakemake's SLURM executor looks at its jobs' states every 40 s at first
+#: (``init_seconds_before_status_checks``): a job's successors start that much later
+STATUS_POLL_S = 40
 
 
 def slice_config(condition: str, coverages: list[float], x_mid: list[float]) -> dict:
@@ -156,7 +160,8 @@ def run(args) -> dict:
     estimate_json = work / "estimate.json"
     subprocess.run(
         [sys.executable, str(ROOT / "benchmarks/estimate_cost.py"), "--configfile",
-         str(configfile), "--nodes", "1", "--cores", str(cores), "--out", str(estimate_json)],
+         str(configfile), "--nodes", "1", "--cores", str(cores), "--job-start", "dag",
+         "--job-latency", str(STATUS_POLL_S), "--out", str(estimate_json)],
         check=True,
     )  # fmt: skip
     state = work / "slurm"

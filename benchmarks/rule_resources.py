@@ -10,10 +10,11 @@ range is the same as another's (the best range equal to the ACC range) copies th
 in a second: ``runtime_median_run_s`` is the median over the jobs that ran a coupled run
 (what a cost estimate takes for a study where every range runs).
 
-The record also lists each coupled run (``runs``: the ``fsi`` and ``warm_range`` jobs that
-ran one) with its condition, start (from rest, or warm from another run), steps and step:
-a cost estimate counts a job of another study as steps times this condition's seconds a
-step, and a start from rest as the steps of this study's starts from rest.
+The record also lists each ``fsi`` and ``warm_range`` job (``runs``) with its condition,
+range, start (from rest, or warm from another run), steps and step, and whether it
+copied an equal range's run: a cost estimate counts a job of another study as steps
+times this condition's seconds a step, a start from rest as the steps of this study's
+starts from rest, and a range as copied as often as the same range was here.
 """
 
 from __future__ import annotations
@@ -49,26 +50,35 @@ def ran_a_run(bench: Path) -> bool:
     return "same_run_as" not in json.loads(summary.read_text()).get("range", {})
 
 
+def _step(run: Path) -> float | None:
+    """The run's fluid step (its scene; a copied range has none of its own)."""
+    scene = run / "scene.json"
+    return json.loads(scene.read_text())["fluid"]["dt"] if scene.exists() else None
+
+
 def coupled_runs(study: Path) -> list[dict]:
-    """Every job that ran a coupled run: rule, condition, start, wall seconds, steps, step."""
+    """Every ``fsi`` and ``warm_range`` job: rule, condition, range (``study/name``),
+    start, wall seconds, steps, step, and whether it copied an equal range's run."""
     runs = []
     for bench in sorted(study.glob("*/benchmarks/*.tsv")):
         rule, parts = rule_of(bench.stem), bench.stem.split("_")
-        if rule not in ("fsi", "warm_range") or not ran_a_run(bench):
+        if rule not in ("fsi", "warm_range"):
             continue
         cond = bench.parent.parent
         run = cond / "fsi" if rule == "fsi" else cond / "ranges" / parts[1] / "_".join(parts[2:])
         summary = json.loads((run / "summary.json").read_text())
         steps = summary.get("fluid_timings", {}).get("steps")
-        warm = summary.get("warm_start")
         if not steps or (rule == "fsi" and summary.get("resumed_from")):
             continue  # a resumed job's wall time is not its steps'
         with open(bench, newline="") as f:
             seconds = float(next(csv.DictReader(f, delimiter="\t"))["s"])
         runs.append({
-            "rule": rule, "condition": cond.name, "start": "warm" if warm else "rest",
+            "rule": rule, "condition": cond.name,
+            "range": "/".join([parts[1], "_".join(parts[2:])]) if rule == "warm_range" else None,
+            "start": "warm" if summary.get("warm_start") else "rest",
             "seconds": round(seconds, 1), "steps": steps,
-            "dt_s": json.loads((run / "scene.json").read_text())["fluid"]["dt"],
+            "dt_s": _step(run),
+            "copied": not ran_a_run(bench),
         })  # fmt: skip
     return runs
 

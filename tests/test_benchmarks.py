@@ -23,7 +23,8 @@ def test_benchmark_script_answers_help(script):
 def test_the_cost_estimate_schedules_a_known_graph():
     """Two chains a -> b (3 s + 1 s) and c -> d (1 s + 1 s), and e (2 s) after b and d:
     the critical path is 6 s; on one slot everything runs in turn (8 s); on two slots
-    the longest path first gives 6 s."""
+    the longest path first gives 6 s. With a 10 s wait after each job, on one slot: a
+    (0-3), c (3-4), b (13-14), d (14-15), e (25-27)."""
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from estimate_cost import schedule
 
@@ -32,6 +33,9 @@ def test_the_cost_estimate_schedules_a_known_graph():
     assert schedule(costs, edges, 1) == (6.0, 8.0)
     assert schedule(costs, edges, 2) == (6.0, 6.0)
     assert schedule(costs, edges, 8) == (6.0, 6.0)
+    # 10 s from a job's end to its successors' start: two waits on every path
+    assert schedule(costs, edges, 2, latency=10.0) == (26.0, 26.0)
+    assert schedule(costs, edges, 1, latency=10.0) == (26.0, 27.0)
 
 
 def test_a_coupled_job_costs_its_steps_at_its_conditions_seconds_a_step():
