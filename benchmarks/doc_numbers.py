@@ -366,20 +366,26 @@ def cost_estimate() -> str:
                         ("estimate_paper_4x32.json", "the paper study (config/paper.yaml)"),
                         ("estimate_flag_1x2.json", "the default study")):  # fmt: skip
         e = _load(name)
+        on = (
+            f" through SLURM (each job {e['job_start_s']:.0f} s to start, "
+            f"{e['job_latency_s']:.0f} s status poll)"
+            if e.get("job_latency_s")
+            else " locally"
+        )
         lines.append(
             f"- {label}, {sum(n for r, n in e['jobs'].items() if r != 'all')} jobs: "
             f"{e['core_hours']:.1f} core-hours, critical path {e['critical_path_h']:.2f} h, "
-            f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores."
+            f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores{on}."
         )
     flag = _load("study_flag_wall.json")
     lines.append(
         f"- measured, the default study (with the rbf motion) on 2 cores: "
         f"{flag['wall_s'] / 3600:.2f} h wall, {flag['job_core_minutes'] / 60:.2f} core-hours of "
         f"jobs (commit {flag['commit']}; the estimate takes its rule costs from that same run, "
-        "and counts its 2 copied range jobs as runs, so this checks the schedule, not the costs)."
+        "so this checks the schedule, not the costs)."
     )
-    if (MEASURED / "paper_slice.json").exists():
-        sl = _load("paper_slice.json")
+    for path in sorted(MEASURED.glob("paper_slice_*.json")):
+        sl = json.loads(path.read_text())
         per = sl["per_job_measured_to_estimate"]
         done = sl["measured"]["per_rule"]
         parts = [f"{rule} {q['measured_s']:.0f} s a job against {q['estimated_s']:.0f} s "
@@ -389,13 +395,24 @@ def cost_estimate() -> str:
         whole = ""
         if sl["complete"]:
             r = sl["ratio_measured_to_estimate"]
-            whole = (f"; in all {sl['measured']['core_hours']:.2f} core-hours and "
-                     f"{sl['measured']['wall_h']:.2f} h against {sl['estimate']['core_hours']:.2f}"
-                     f" and {sl['estimate']['wall_h']:.2f} h ({r['core_hours']:.2f}x, "
+            whole = (f"; in all {sl['measured']['core_hours']:.3f} core-hours and "
+                     f"{sl['measured']['wall_h']:.3f} h against {sl['estimate']['core_hours']:.3f}"
+                     f" and {sl['estimate']['wall_h']:.3f} h ({r['core_hours']:.2f}x, "
                      f"{r['wall']:.2f}x)")  # fmt: skip
+            first = sl.get("estimate_at_start")
+            if first:
+                whole += (
+                    f"; the estimate made before the run (an earlier estimate_cost.py) said "
+                    f"{first['core_hours']:.3f} core-hours and {first['wall_h']:.3f} h "
+                    f"({sl['measured']['core_hours'] / first['core_hours']:.2f}x, "
+                    f"{sl['measured']['wall_h'] / first['wall_h']:.2f}x)"
+                )
+            else:
+                whole += "; estimated before the run"
         lines.append(
             f"- measured, a slice of the paper study through SLURM (`benchmarks/paper_slice.py`, "
-            f"{sl['slice']['condition']}, commit {sl['commit']}"
+            f"{sl['slice']['condition']}, {len(sl['slice']['coverages'])} coverages and "
+            f"{len(sl['slice']['x_mid'])} centres, commit {sl['commit']}"
             f"{'' if sl['complete'] else ', stopped after its first jobs'}): "
             + "; ".join(parts)
             + whole

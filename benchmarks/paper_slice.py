@@ -109,11 +109,19 @@ def measured_cost(rules: dict[str, str], jobs: dict[str, dict]) -> dict[str, dic
     }  # fmt: skip
 
 
+def _commit() -> str:
+    return subprocess.run(
+        ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+    ).stdout.strip()
+
+
 def collect(work: Path) -> dict:
     """The record of a slice run in ``work`` (finished or stopped): its estimate, and what
     SLURM's completion log and Snakemake's log say it cost."""
     config = yaml.safe_load((work / "paper_slice.yaml").read_text())
     estimate = json.loads((work / "estimate.json").read_text())
+    at_start = work / "estimate_at_start.json"  # what the estimate said before, if redone
+    ran_at = work / "commit.txt"  # the commit that ran the slice
     text = (work / "snakemake.log").read_text()
     jobs = completed_jobs(work / "slurm/jobcomp.log")
     per_rule = measured_cost(submitted_rules(text), jobs)
@@ -129,9 +137,7 @@ def collect(work: Path) -> dict:
                for rule, r in per_rule.items()}  # fmt: skip
     record = {
         "when": datetime.now().isoformat(timespec="seconds"),
-        "commit": subprocess.run(
-            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-        ).stdout.strip(),  # fmt: skip
+        "commit": ran_at.read_text().strip() if ran_at.exists() else _commit(),
         "machine": f"{os.cpu_count()} cores, one-node SLURM on this machine",
         "complete": complete,
         "slice": {
@@ -141,6 +147,7 @@ def collect(work: Path) -> dict:
             "config": config,
         },  # fmt: skip
         "estimate": estimate,
+        "estimate_at_start": json.loads(at_start.read_text()) if at_start.exists() else None,
         "measured": {"core_hours": core_h, "wall_h": wall_h, "per_rule": per_rule},
         "per_job_measured_to_estimate": per_job,
     }
@@ -151,19 +158,26 @@ def collect(work: Path) -> dict:
     return record
 
 
+def estimate(work: Path, configfile: Path, out: Path) -> None:
+    """The slice's estimate, as the full paper study's would be made (one node of this
+    machine's cores, each job starting Snakemake on the scheduler, its successors
+    waiting for the executor's status poll)."""
+    subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks/estimate_cost.py"), "--configfile",
+         str(configfile), "--nodes", "1", "--cores", str(os.cpu_count() or 1),
+         "--job-start", "dag", "--job-latency", str(STATUS_POLL_S), "--out", str(out)],
+        check=True, cwd=work,
+    )  # fmt: skip
+
+
 def run(args) -> dict:
     work = Path(tempfile.mkdtemp(prefix="paper_slice_", dir=args.work))
     config = slice_config(args.condition, args.coverages, args.x_mid)
     configfile = work / "paper_slice.yaml"
     configfile.write_text(yaml.safe_dump(config, sort_keys=False))
+    (work / "commit.txt").write_text(_commit() + "\n")
     cores = os.cpu_count() or 1
-    estimate_json = work / "estimate.json"
-    subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks/estimate_cost.py"), "--configfile",
-         str(configfile), "--nodes", "1", "--cores", str(cores), "--job-start", "dag",
-         "--job-latency", str(STATUS_POLL_S), "--out", str(estimate_json)],
-        check=True,
-    )  # fmt: skip
+    estimate(work, configfile, work / "estimate.json")
     state = work / "slurm"
     up = subprocess.run([str(START), str(state), PARTITION], capture_output=True, text=True)
     if up.returncode != 0:
@@ -216,10 +230,21 @@ def main(argv=None) -> int:
     ap.add_argument("--work", type=Path, default=None, help="where the slice runs (a temp dir)")
     ap.add_argument("--collect", type=Path, metavar="SLICE_DIR",
                     help="only record a slice already run (or stopped) in SLICE_DIR")  # fmt: skip
+    ap.add_argument("--estimate-again", action="store_true",
+                    help="with --collect: estimate the slice again with today's estimate "
+                         "(the record keeps the one made before the run as "
+                         "estimate_at_start)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="record path, without suffix")
     args = ap.parse_args(argv)
     if args.collect is not None and not (args.collect / "snakemake.log").is_file():
         ap.error(f"--collect: {args.collect} holds no slice (no snakemake.log)")
+    if args.estimate_again and args.collect is None:
+        ap.error("--estimate-again: only with --collect")
+    if args.estimate_again:
+        first = args.collect / "estimate_at_start.json"
+        if not first.exists():
+            (args.collect / "estimate.json").replace(first)
+        estimate(args.collect, args.collect / "paper_slice.yaml", args.collect / "estimate.json")
     record = collect(args.collect) if args.collect else run(args)
     write(record, args.out)
     for rule, q in sorted(record["per_job_measured_to_estimate"].items()):
