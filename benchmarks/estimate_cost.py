@@ -1,7 +1,8 @@
 """What a study will cost before it runs: core-hours, the critical path, and the wall time
 on K nodes of C cores, from the study's job graph and the measured cost of each rule.
 
-    python benchmarks/estimate_cost.py --configfile config/paper.yaml --nodes 4 --cores 32
+    python benchmarks/estimate_cost.py --configfile config/paper.yaml --nodes 4 --cores 32 \
+        --job-start dag --job-latency 40
 
 The job graph is Snakemake's own (``--dag`` of a dry run in an empty folder: every job
 the study needs, with its condition). Each job's cost comes from a record, never a guess
@@ -18,12 +19,14 @@ written here:
   per simulated period (``accuracy_runs.json``: each level's run from rest at its own
   step) and by that step over the study's step;
 - ``acc_rank``, ``designs``, ``robust``: their measured times (the same record, or the
-  figures below with their source);
+  figures below with their source; ``robust``, one job over all conditions, its share);
 - every other rule (scene checks, figures, tables, the report): seconds; the estimate
   counts them at ``--small`` seconds each and says how many there are;
 - on a scheduler (``--job-start``), every job also starts Snakemake itself before its
   rule runs: ``--job-start dag`` counts the time that this machine takes to build the
-  study's job graph, measured by the estimate's own dry run.
+  study's job graph, measured by the estimate's own dry run; ``--job-latency`` is the
+  wait from a job's end to the start of the jobs that need it (the executor's status
+  poll: 40 s at first for Snakemake's SLURM executor).
 
 The wall time is a list schedule of the graph on ``K * C`` one-core slots, longest
 remaining path first (``two_way_ranges`` and ``gather`` wait for their inputs as in the
