@@ -219,11 +219,9 @@ def schedule(
             _, j = heapq.heappop(queue)
             heapq.heappush(running, (now + costs[j], j))
             free -= 1
-        upcoming = [t for t in (running[0][0] if running else None,
-                                released[0][0] if released else None) if t is not None]  # fmt: skip
-        if not upcoming:
+        if not (running or released):
             break
-        now = min(upcoming)
+        now = min(h[0][0] for h in (running, released) if h)  # the next end or release
         while running and running[0][0] <= now:
             _, j = heapq.heappop(running)
             free += 1

@@ -158,15 +158,15 @@ def collect(work: Path) -> dict:
     return record
 
 
-def estimate(work: Path, configfile: Path, out: Path) -> None:
+def estimate(configfile: Path, out: Path, cores: int) -> None:
     """The slice's estimate, as the full paper study's would be made (one node of this
     machine's cores, each job starting Snakemake on the scheduler, its successors
     waiting for the executor's status poll)."""
     subprocess.run(
         [sys.executable, str(ROOT / "benchmarks/estimate_cost.py"), "--configfile",
-         str(configfile), "--nodes", "1", "--cores", str(os.cpu_count() or 1),
+         str(configfile), "--nodes", "1", "--cores", str(cores),
          "--job-start", "dag", "--job-latency", str(STATUS_POLL_S), "--out", str(out)],
-        check=True, cwd=work,
+        check=True,
     )  # fmt: skip
 
 
@@ -177,7 +177,7 @@ def run(args) -> dict:
     configfile.write_text(yaml.safe_dump(config, sort_keys=False))
     (work / "commit.txt").write_text(_commit() + "\n")
     cores = os.cpu_count() or 1
-    estimate(work, configfile, work / "estimate.json")
+    estimate(configfile, work / "estimate.json", cores)
     state = work / "slurm"
     up = subprocess.run([str(START), str(state), PARTITION], capture_output=True, text=True)
     if up.returncode != 0:
@@ -244,7 +244,9 @@ def main(argv=None) -> int:
         first = args.collect / "estimate_at_start.json"
         if not first.exists():
             (args.collect / "estimate.json").replace(first)
-        estimate(args.collect, args.collect / "paper_slice.yaml", args.collect / "estimate.json")
+        estimate(
+            args.collect / "paper_slice.yaml", args.collect / "estimate.json", os.cpu_count() or 1
+        )
     record = collect(args.collect) if args.collect else run(args)
     write(record, args.out)
     for rule, q in sorted(record["per_job_measured_to_estimate"].items()):

@@ -38,16 +38,30 @@ def rule_of(stem: str) -> str:
     return RULES.get(stem.split("_")[0], stem)
 
 
+def run_dir(bench: Path) -> Path | None:
+    """The run folder of a ``fsi`` or ``range_STUDY_NAME`` job's benchmark file (None for
+    other rules)."""
+    parts = bench.stem.split("_")
+    cond = bench.parent.parent
+    if parts[0] == "fsi":
+        return cond / "fsi"
+    if parts[0] == "range" and len(parts) >= 3:
+        return cond / "ranges" / parts[1] / "_".join(parts[2:])
+    return None
+
+
+def _copied(summary: dict) -> bool:
+    """A range job that copied the run of an equal range (``range.same_run_as``)."""
+    return "same_run_as" in summary.get("range", {})
+
+
 def ran_a_run(bench: Path) -> bool:
     """Whether a job ran a coupled run of its own: not a range job that copied the run of
-    an equal range (``range.same_run_as`` in its summary)."""
-    parts = bench.stem.split("_")
-    if parts[0] != "range" or len(parts) < 3:
+    an equal range."""
+    run = run_dir(bench)
+    if run is None or run.name == "fsi" or not (run / "summary.json").exists():
         return True
-    summary = bench.parent.parent / "ranges" / parts[1] / "_".join(parts[2:]) / "summary.json"
-    if not summary.exists():
-        return True
-    return "same_run_as" not in json.loads(summary.read_text()).get("range", {})
+    return not _copied(json.loads((run / "summary.json").read_text()))
 
 
 def _step(run: Path) -> float | None:
@@ -61,11 +75,9 @@ def coupled_runs(study: Path) -> list[dict]:
     start, wall seconds, steps, step, and whether it copied an equal range's run."""
     runs = []
     for bench in sorted(study.glob("*/benchmarks/*.tsv")):
-        rule, parts = rule_of(bench.stem), bench.stem.split("_")
-        if rule not in ("fsi", "warm_range"):
+        rule, run = rule_of(bench.stem), run_dir(bench)
+        if rule not in ("fsi", "warm_range") or run is None:
             continue
-        cond = bench.parent.parent
-        run = cond / "fsi" if rule == "fsi" else cond / "ranges" / parts[1] / "_".join(parts[2:])
         summary = json.loads((run / "summary.json").read_text())
         steps = summary.get("fluid_timings", {}).get("steps")
         if not steps or (rule == "fsi" and summary.get("resumed_from")):
@@ -73,12 +85,12 @@ def coupled_runs(study: Path) -> list[dict]:
         with open(bench, newline="") as f:
             seconds = float(next(csv.DictReader(f, delimiter="\t"))["s"])
         runs.append({
-            "rule": rule, "condition": cond.name,
-            "range": "/".join([parts[1], "_".join(parts[2:])]) if rule == "warm_range" else None,
+            "rule": rule, "condition": bench.parent.parent.name,
+            "range": f"{run.parent.name}/{run.name}" if rule == "warm_range" else None,
             "start": "warm" if summary.get("warm_start") else "rest",
             "seconds": round(seconds, 1), "steps": steps,
             "dt_s": _step(run),
-            "copied": not ran_a_run(bench),
+            "copied": _copied(summary),
         })  # fmt: skip
     return runs
 
