@@ -160,6 +160,13 @@ def accuracy_table() -> str:
     return table(_load("accuracy_runs.json"))
 
 
+def accuracy_rbf_table() -> str:
+    """The mesh levels again with the default study's rbf motion."""
+    from accuracy import table
+
+    return table(_load("accuracy_rbf_runs.json"))
+
+
 def level_rule() -> str:
     """The default level by the accuracy study's rule (acc.convergence.level_rule)."""
     from acc.convergence import level_rule_text
@@ -359,6 +366,31 @@ def designs_summary() -> str:
     return "\n".join(lines)
 
 
+def wired_proof() -> str:
+    """The parallel optimum proven per condition (benchmarks/wired_proof.py)."""
+    rec = _load("wired_proof_flag.json")
+    rows = rec["rows"]
+    single = {r["condition"]: r["power_optimum_W"] for r in _load("designs_flag.json")["rows"]}
+    tol = 100.0 * rec["rtol"]
+    proven = [r for r in rows if r["proven"]]
+    optimal = [r for r in rows if r["study_design_optimal"]]
+    gains = [100.0 * (r["proof_power_W"] / single[r["condition"]] - 1.0) for r in rows]
+    conds = {r["condition"] for r in rows}
+    Ns = sorted({r["segments_allowed"] for r in rows})
+    return "\n".join([
+        f"- {len(conds)} conditions, at most {' and '.join(map(str, Ns))} segments in parallel"
+        f" ({len(rows)} searches, commit {rec['commit']}): {len(proven)} proven within"
+        f" {tol:g} % of their bound (the study's own bounds: "
+        f"{_span([r['study_gap_percent'] for r in rows], '.1f')} %).",
+        f"- The study's parallel design is the proven optimum (within {tol:g} %) in"
+        f" {len(optimal)} of {len(rows)}; the proven designs gain"
+        f" {_span(gains, '+.1f')} % over the best single range.",
+        f"- {_span([r['seconds'] for r in rows], '.0f')} s a search"
+        f" ({_span([r['dynamic_programmes'] for r in rows], 'd')} passes over the stations),"
+        " one core of the 2-core machine, two searches at a time.",
+    ])  # fmt: skip
+
+
 def cost_estimate() -> str:
     """The paper study's and the default study's estimates (benchmarks/estimate_cost.py)."""
     lines = []
@@ -502,6 +534,8 @@ def motion_study() -> str:
 
 
 BLOCKS = {
+    "wired_proof": wired_proof,
+    "accuracy_rbf_table": accuracy_rbf_table,
     "motion_study": motion_study,
     "designs_two_way": designs_two_way,
     "cost_estimate": cost_estimate,

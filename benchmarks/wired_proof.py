@@ -1,0 +1,113 @@
+"""The parallel-wired optimum of every condition of a finished study, proven on the
+station grid (:func:`acc.parallel_proof.prove_parallel`), beside the study's own
+parallel design and its bound (:func:`acc.segments.best_wired`).
+
+    python benchmarks/wired_proof.py results/flag --out benchmarks/measured/wired_proof_flag
+
+Each condition's rotation field is read from ``<condition>/fsi/beam.npz`` and its
+designs from ``designs.json``; the study's parallel design starts the search. One row a
+condition and segment count: the study's power and bound, the proof's design, power and
+bound, the seconds and dynamic programmes it took.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+from rows import write_rows
+
+from acc.designs import pick_design
+from acc.parallel_proof import prove_parallel
+from acc.periodic import limit_cycle_spectrum
+from acc.record import load_record
+from acc.segments import _gap_stations
+
+MIN_GAP = 0.002  # m, the designs rule's (acc.designs.condition_designs)
+
+
+def prove_condition(cond: Path, N: int, rtol: float, log=None) -> dict | None:
+    designs = json.loads((cond / "designs.json").read_text())["designs"]
+    row = pick_design(designs, "segmented", "parallel", N)
+    if row is None:  # no limit cycle: nothing designed
+        return None
+    rec = load_record(cond / "fsi" / "beam.npz", 0.0)
+    spec = limit_cycle_spectrum(rec.t, rec.x, rec.Q)
+    at = [int(np.argmin(np.abs(rec.x - v))) for v in row["x1_m"] + row["x2_m"]]
+    m = len(row["x1_m"])
+    start = tuple(zip(at[:m], at[m:], row["polarity"], strict=True))
+    t0 = time.perf_counter()
+    proof = prove_parallel(
+        spec, rec.x, rec.c, rec.theta, N, _gap_stations(rec.x, MIN_GAP), start=[start],
+        rtol=rtol, log=log,
+    )  # fmt: skip
+    x = rec.x
+    return {
+        "condition": cond.name,
+        "segments_allowed": N,
+        "study_power_W": row["power_W"],
+        "study_bound_W": row["upper_bound_W"],
+        "study_gap_percent": 100.0 * (1.0 - row["power_W"] / row["upper_bound_W"]),
+        "proof_power_W": proof.power_W,
+        "proof_bound_W": float(proof.upper_bound_W),
+        "proof_gap_percent": float(proof.gap_percent),
+        "proven": bool(proof.gap_percent <= 100.0 * rtol + 1e-9),
+        "study_design_optimal": bool(row["power_W"] >= proof.power_W * (1.0 - rtol)),
+        "segments": len(proof.segments),
+        "x1_m": [float(x[i]) for i, _, _ in proof.segments],
+        "x2_m": [float(x[j]) for _, j, _ in proof.segments],
+        "polarity": [int(s) for _, _, s in proof.segments],
+        "R_Ohm": proof.R_Ohm,
+        "load_intervals": proof.load_intervals,
+        "dynamic_programmes": proof.vertices,
+        "seconds": round(time.perf_counter() - t0, 1),
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study_dir", type=Path, help="results/<name> of a finished study")
+    ap.add_argument("--out", required=True, help="output path without extension")
+    ap.add_argument("--segments", type=int, nargs="+", default=[2, 3], help="N (default 2 3)")
+    ap.add_argument("--rtol", type=float, default=2e-3, help="the proof's tolerance (0.2 %%)")
+    ap.add_argument("--only", nargs="*", help="these conditions only")
+    ap.add_argument("--quiet", action="store_true", help="no line a load interval")
+    args = ap.parse_args(argv)
+    conds = sorted(p.parent for p in args.study_dir.glob("*/designs.json"))
+    if args.only:
+        conds = [c for c in conds if c.name in args.only]
+    if not conds:
+        ap.error(f"study_dir: no <condition>/designs.json under {args.study_dir}")
+    rows = []
+    for cond in conds:
+        for N in args.segments:
+
+            def log(msg, name=cond.name, N=N):
+                print(f"{name} N={N}: {msg}", flush=True)
+
+            row = prove_condition(cond, N, args.rtol, None if args.quiet else log)
+            if row:
+                rows.append(row)
+                print(
+                    f"{cond.name} N={N}: {row['proof_power_W']:.6g} W, bound"
+                    f" {row['proof_bound_W']:.6g} W ({row['proof_gap_percent']:.3f} %; the"
+                    f" study's {row['study_gap_percent']:.2f} %), {row['seconds']} s",
+                    flush=True,
+                )
+                # written as it goes: a long run keeps what it proved
+                write_rows(args.out, rows, study=str(args.study_dir), rtol=args.rtol,
+                           commit=_commit())  # fmt: skip
+    print(f"wrote {args.out}.csv/.json: {len(rows)} rows")
+
+
+def _commit() -> str:
+    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                          text=True).stdout.strip()  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
