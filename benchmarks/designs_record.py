@@ -10,10 +10,9 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import subprocess
 from pathlib import Path
 
-from rows import write_rows
+from rows import commit, write_rows
 
 from acc.designs import pick_design
 
@@ -71,9 +70,8 @@ def main(argv=None):
         d = designs.setdefault(key, {"x1_m": float(r["x1_m"]), "x2_m": float(r["x2_m"]),
                                      "R_Ohm": float(r["R_Ohm"]), "loss_percent": {}})  # fmt: skip
         d["loss_percent"][r["condition"]] = float(r["loss_percent"])
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True, cwd=args.study_dir).stdout.strip()  # fmt: skip
-    write_rows(args.out, rows, study=str(args.study_dir), commit=commit, robust=designs)
+    write_rows(args.out, rows, study=str(args.study_dir), commit=commit(args.study_dir),
+               robust=designs)  # fmt: skip
     print(f"wrote {args.out}.csv/.json: {len(rows)} conditions")
 
 

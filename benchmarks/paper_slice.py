@@ -34,6 +34,7 @@ from datetime import datetime
 from pathlib import Path
 
 import yaml
+from rows import commit
 
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "tests/cluster/start_slurm.sh"
@@ -109,12 +110,6 @@ def measured_cost(rules: dict[str, str], jobs: dict[str, dict]) -> dict[str, dic
     }  # fmt: skip
 
 
-def _commit() -> str:
-    return subprocess.run(
-        ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True
-    ).stdout.strip()
-
-
 def collect(work: Path) -> dict:
     """The record of a slice run in ``work`` (finished or stopped): its estimate, and what
     SLURM's completion log and Snakemake's log say it cost."""
@@ -137,7 +132,7 @@ def collect(work: Path) -> dict:
                for rule, r in per_rule.items()}  # fmt: skip
     record = {
         "when": datetime.now().isoformat(timespec="seconds"),
-        "commit": ran_at.read_text().strip() if ran_at.exists() else _commit(),
+        "commit": ran_at.read_text().strip() if ran_at.exists() else commit(),
         "machine": f"{os.cpu_count()} cores, one-node SLURM on this machine",
         "complete": complete,
         "slice": {
@@ -175,7 +170,7 @@ def run(args) -> dict:
     config = slice_config(args.condition, args.coverages, args.x_mid)
     configfile = work / "paper_slice.yaml"
     configfile.write_text(yaml.safe_dump(config, sort_keys=False))
-    (work / "commit.txt").write_text(_commit() + "\n")
+    (work / "commit.txt").write_text(commit() + "\n")
     cores = os.cpu_count() or 1
     estimate(configfile, work / "estimate.json", cores)
     state = work / "slurm"

@@ -6,7 +6,17 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
 from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def commit(where: str | Path = ROOT) -> str:
+    """The short commit checked out in the repository at ``where`` ('' outside one): the
+    project's own by default, a study's clone when given its folder."""
+    return subprocess.run(["git", "-C", str(where), "rev-parse", "--short", "HEAD"],
+                          capture_output=True, text=True).stdout.strip()  # fmt: skip
 
 
 def write_rows(out: str | Path, rows: list[dict], **about) -> None:

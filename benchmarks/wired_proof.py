@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
-from rows import write_rows
+from rows import commit, write_rows
 
 from acc.designs import pick_design
 from acc.parallel_proof import prove_parallel
@@ -100,13 +99,8 @@ def main(argv=None):
                 )
                 # written as it goes: a long run keeps what it proved
                 write_rows(args.out, rows, study=str(args.study_dir), rtol=args.rtol,
-                           commit=_commit())  # fmt: skip
+                           commit=commit(), study_commit=commit(args.study_dir))  # fmt: skip
     print(f"wrote {args.out}.csv/.json: {len(rows)} rows")
-
-
-def _commit() -> str:
-    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                          text=True).stdout.strip()  # fmt: skip
 
 
 if __name__ == "__main__":
