@@ -161,10 +161,13 @@ def accuracy_table() -> str:
 
 
 def accuracy_rbf_table() -> str:
-    """The mesh levels again with the default study's rbf motion."""
+    """The mesh levels again with the default study's rbf motion, and the level rule."""
     from accuracy import table
 
-    return table(_load("accuracy_rbf_runs.json"))
+    from acc.convergence import level_rule_text
+
+    rows = _load("accuracy_rbf_runs.json")
+    return table(rows) + "\n\n" + level_rule_text(rows)
 
 
 def level_rule() -> str:
@@ -383,11 +386,12 @@ def wired_proof() -> str:
         f" {tol:g} % of their bound (the study's own bounds: "
         f"{_span([r['study_gap_percent'] for r in rows], '.1f')} %).",
         f"- The study's parallel design is the proven optimum (within {tol:g} %) in"
-        f" {len(optimal)} of {len(rows)}; the proven designs gain"
+        f" {len(optimal)} of {len(rows)}; {sum(r['segments'] == 1 for r in rows)} of the"
+        f" {len(rows)} optima are one range: the proven designs gain"
         f" {_span(gains, '+.1f')} % over the best single range.",
         f"- {_span([r['seconds'] for r in rows], '.0f')} s a search"
         f" ({_span([r['dynamic_programmes'] for r in rows], 'd')} passes over the stations),"
-        " one core of the 2-core machine, two searches at a time.",
+        f" one core of the 2-core machine ({rec['ran']}).",
     ])  # fmt: skip
 
 
