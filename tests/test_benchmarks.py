@@ -156,3 +156,50 @@ def test_the_tip_spectrum_tells_a_two_frequency_motion_from_a_limit_cycle():
     assert {(q["a"], q["b"]) for q in r["peaks"]} == {(1, 0), (0, 1), (2, -1), (-1, 2)}
     # no ratio of small integers within the resolution: not a locked, periodic motion
     assert r["needs_both"] == 2 and r["ratio_miss_hz"] > r["resolution_hz"]
+
+
+def test_the_wired_proof_improves_on_a_studys_design_and_proves_its_own(tmp_path):
+    """A condition whose recorded parallel design is a poor one: the proof starts from it,
+    finds the brute-force optimum and records both."""
+    import itertools
+    import json
+
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import wired_proof
+
+    from acc.periodic import limit_cycle_spectrum
+    from acc.wiring import design_power
+
+    f, theta, c = 15.0, -5.0e-3, 2.6e-4
+    x = np.linspace(0.12, 0.70, 13)  # equally spaced, 48 mm apart: the 2 mm gap is 1 step
+    t = np.arange(0.0, 8.0 / f, 1.0 / (f * 200))  # 8 periods: the period is found from psi
+    shape = 0.02 * np.sin(2.5 * np.pi * (x - 0.12) / 0.58)
+    phase = 3.0 * (x - 0.12) / 0.58  # a travelling part: each station its own phase
+    Q = shape[:, None] * np.cos(2 * np.pi * f * t)[None, :] + 0.3 * shape[:, None] * np.sin(
+        2 * np.pi * f * t[None, :] - phase[:, None]
+    )
+    cond = tmp_path / "study" / "a"
+    (cond / "fsi").mkdir(parents=True)
+    np.savez(cond / "fsi/beam.npz", t=t, s=x - 0.12, axial=x, psi=Q.T, theta=theta,
+             capacitance_per_length=c, resistance=5e4)  # fmt: skip
+    poor = {"design": "segmented", "wiring": "parallel", "requested_segments": 2,
+            "x1_m": [float(x[0])], "x2_m": [float(x[2])], "polarity": [1],
+            "power_W": 1e-9, "upper_bound_W": 1.0}  # fmt: skip
+    (cond / "designs.json").write_text(json.dumps({"designs": [poor]}))
+    out = tmp_path / "proof"
+    wired_proof.main([str(tmp_path / "study"), "--out", str(out), "--segments", "2", "--quiet"])
+    (row,) = json.loads(out.with_suffix(".json").read_text())["rows"]
+
+    spec = limit_cycle_spectrum(t, x, Q)  # as the script takes it
+    best = -np.inf
+    for m in (1, 2):
+        E = np.array(list(itertools.combinations(range(x.size), 2 * m)))
+        for s in itertools.product((1, -1), repeat=m):
+            p, _ = design_power(spec, x, c, theta, E[:, 0::2], E[:, 1::2], np.array(s)[None, :],
+                                "parallel")  # fmt: skip
+            best = max(best, float(p.max()))
+    assert row["proof_power_W"] == pytest.approx(best, rel=2e-3)
+    assert row["proof_bound_W"] >= best * (1 - 1e-12)
+    assert row["proven"] is True and row["study_design_optimal"] is False
