@@ -78,6 +78,7 @@ conditions:
   s_coarse_dth: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, fluid.dt: 3.125e-4}
   s_medium: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
   s_fine: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
+  s_finer: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
 levels:
   f_medium: medium
   f_medium_warm: medium
@@ -87,12 +88,14 @@ levels:
   f_finer: finer
   s_medium: medium
   s_fine: fine
+  s_finer: finer
 time_step_scale:
   # the default study's slow-branch step (6.25e-4 s on the coarse level)
   s_coarse: 1.5625
   s_coarse_cont: 1.5625
   s_medium: 1.5625
   s_fine: 1.5625
+  s_finer: 1.5625
 warm_start_from:
   # the finer levels from the next coarser level's limit cycle (a cross-level warm start:
   # the mesh moved to the beam, U and p mapped; openfoam_cases.level_map)
@@ -102,6 +105,8 @@ warm_start_from:
   # bias the limit cycle), not through medium and fine
   f_finer: f_coarse
   s_fine: s_medium
+  # as f_finer: from the coarse limit cycle
+  s_finer: s_coarse
   f_coarse_cont: f_coarse
   s_coarse_cont: s_coarse
   f_coarse_dt2: f_coarse
