@@ -20,7 +20,10 @@ from .record import PsiRecord
 from .segments import best_segments, pair_power_matrix, tail_matrix
 from .wiring import WIRINGS, design_power
 
-__all__ = ["power_criterion", "condition_designs", "pick_design"]
+__all__ = ["MIN_GAP", "power_criterion", "condition_designs", "pick_design"]
+
+#: m, the least distance between neighbouring segments of a segmented design
+MIN_GAP = 0.002
 
 
 def pick_design(rows, design: str, wiring: str | None = None, segments: int | None = None):
@@ -62,7 +65,7 @@ def _single_row(kind, x, i, j, R, P, P_opt, **extra):
 
 
 def condition_designs(
-    rec: PsiRecord, *, segments=(2, 3), min_gap: float = 0.002, named=None
+    rec: PsiRecord, *, segments=(2, 3), min_gap: float = MIN_GAP, named=None
 ) -> list[dict]:
     """Rows, one a design, of one condition's limit cycle (see the module docstring).
 

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .periodic import LimitCycleSpectrum
-from .segments import _dp
+from .segments import _dp, _mu_grid_factor
 from .wiring import design_power
 
 __all__ = ["ParallelProof", "prove_parallel"]
@@ -145,8 +145,7 @@ def _residual_bound(e: np.ndarray, x: np.ndarray, N: int, gap: int, ratio: float
         G = np.where(valid, 2.0 * mu * beta - mu * mu * L, -np.inf)
         for values, _ in _dp(G, N, gap):
             best = max(best, float(values.max()))
-    # the grid point nearest a design's own mu holds this share of its value
-    return best / (1.0 - (math.sqrt(ratio) - 1.0) ** 2)
+    return best / _mu_grid_factor(ratio)  # the grid point nearest a design's own mu
 
 
 def _min_norm_sq(S: np.ndarray) -> float:

@@ -135,9 +135,15 @@ def _wired_value(Z: np.ndarray, L: np.ndarray, s: np.ndarray, wiring: str) -> np
     return np.abs(D[..., 0]) ** 2 / C
 
 
+def _mu_grid_factor(ratio: float) -> float:
+    """The least share of ``S^2 / A`` that ``2 mu S - mu^2 A`` holds at the nearest point of
+    a geometric grid of ``mu`` with this ratio."""
+    return float(1.0 - (np.sqrt(ratio) - 1.0) ** 2)
+
+
 def _grid_factor(phases: int, ratio: float) -> float:
     """The least share of the optimum that the nearest grid point's separated value holds."""
-    return float(np.cos(0.5 * np.pi / phases) ** 2 * (1.0 - (np.sqrt(ratio) - 1.0) ** 2))
+    return float(np.cos(0.5 * np.pi / phases) ** 2 * _mu_grid_factor(ratio))
 
 
 def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds, tail):

@@ -20,13 +20,11 @@ from pathlib import Path
 import numpy as np
 from rows import commit, write_rows
 
-from acc.designs import pick_design
+from acc.designs import MIN_GAP, pick_design
 from acc.parallel_proof import prove_parallel
 from acc.periodic import limit_cycle_spectrum
 from acc.record import load_record
 from acc.segments import _gap_stations
-
-MIN_GAP = 0.002  # m, the designs rule's (acc.designs.condition_designs)
 
 
 def prove_condition(cond: Path, N: int, rtol: float, log=None) -> dict | None:
