@@ -14,13 +14,17 @@ import numpy as np
 
 from .baseline import strain_nodes
 from .optimum import exact_optimum
+from .parallel_proof import prove_parallel
 from .params import CircuitConstants
 from .periodic import limit_cycle_spectrum, mean_power
 from .record import PsiRecord
-from .segments import best_segments, pair_power_matrix, tail_matrix
+from .segments import _gap_stations, best_segments, pair_power_matrix, tail_matrix
+from .series_proof import prove_series
 from .wiring import WIRINGS, design_power
 
 __all__ = ["MIN_GAP", "power_criterion", "condition_designs", "pick_design"]
+
+PROVE = {"parallel": prove_parallel, "series": prove_series}
 
 #: m, the least distance between neighbouring segments of a segmented design
 MIN_GAP = 0.002
@@ -64,8 +68,30 @@ def _single_row(kind, x, i, j, R, P, P_opt, **extra):
             "of_power_optimum_percent": 100.0 * P / P_opt, **extra}  # fmt: skip
 
 
+def _proven(spec, x, c, theta, N, gap, d, rtol):
+    """The wired design ``d`` (:class:`acc.segments.SegmentedDesign`) replaced by its
+    wiring's proven optimum when better, with the proven bound: ``(ends, polarity, R,
+    power, bound, seconds)``."""
+    at = [int(np.argmin(np.abs(x - v))) for v in d.x1 + d.x2]
+    m = d.segments
+    start = tuple(zip(at[:m], at[m:], d.polarity, strict=True))
+    proof = PROVE[d.wiring](spec, x, c, theta, N, gap, start=[start], rtol=rtol)
+    bound = min(proof.upper_bound_W, d.upper_bound_W)
+    if proof.power_W > d.power_W:
+        ends = [(x[i], x[j]) for i, j, _ in proof.segments]
+        polarity = [s for _, _, s in proof.segments]
+        return ends, polarity, proof.R_Ohm, proof.power_W, bound, proof.seconds
+    ends = list(zip(d.x1, d.x2, strict=True))
+    return ends, list(d.polarity), d.R_Ohm[0], d.power_W, bound, proof.seconds
+
+
 def condition_designs(
-    rec: PsiRecord, *, segments=(2, 3), min_gap: float = MIN_GAP, named=None
+    rec: PsiRecord,
+    *,
+    segments=(2, 3),
+    min_gap: float = MIN_GAP,
+    named=None,
+    prove_rtol: float | None = None,
 ) -> list[dict]:
     """Rows, one a design, of one condition's limit cycle (see the module docstring).
 
@@ -74,7 +100,9 @@ def condition_designs(
     load); the voltage optimum adds ``peak_voltage_V``, the segmented designs
     ``upper_bound_W`` and ``gain_over_single_percent``. ``named``: ``{design: (x1, x2)}``
     ranges chosen elsewhere (the study's ACC choices), each at the record's load and on
-    its own best.
+    its own best. ``prove_rtol``: prove each wired design optimal within this share
+    (:mod:`acc.parallel_proof`, :mod:`acc.series_proof`; minutes each); its row then
+    carries the proven bound and ``proof_seconds``.
     """
     x, theta, c = rec.x, rec.theta, rec.c
     spec = limit_cycle_spectrum(rec.t, x, rec.Q)
@@ -103,20 +131,33 @@ def condition_designs(
         for wiring, d in best_segments(
             spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm), tail=tail
         ).items():
-            rows.append({
+            row = {
                 "design": "segmented", "segments": d.segments, "wiring": wiring,
                 "x1_m": list(d.x1), "x2_m": list(d.x2), "polarity": list(d.polarity),
                 "R_Ohm": list(d.R_Ohm), "power_W": d.power_W,
-                "of_power_optimum_percent": 100.0 * d.power_W / P_opt,
-                "upper_bound_W": d.upper_bound_W, "requested_segments": int(N),
-                "gain_over_single_percent": 100.0 * (d.power_W / P_opt - 1.0),
+                "upper_bound_W": d.upper_bound_W,
+            }  # fmt: skip
+            if prove_rtol is not None and wiring in PROVE:
+                gap = _gap_stations(x, min_gap)
+                ends, polarity, R, power, bound, seconds = _proven(
+                    spec, x, c, theta, int(N), gap, d, prove_rtol
+                )
+                row.update(segments=len(ends), x1_m=[float(a) for a, _ in ends],
+                           x2_m=[float(b) for _, b in ends], polarity=[int(v) for v in polarity],
+                           R_Ohm=[float(R)], power_W=power, upper_bound_W=bound,
+                           proof_seconds=round(seconds, 1))  # fmt: skip
+            rows.append({
+                **row, "of_power_optimum_percent": 100.0 * row["power_W"] / P_opt,
+                "requested_segments": int(N),
+                "gain_over_single_percent": 100.0 * (row["power_W"] / P_opt - 1.0),
             })  # fmt: skip
     # the strain-node segmentation: node to node over the whole beam, each segment with
     # the polarity of its own strain (the sign of its first-harmonic rotation difference
     # against the first segment's)
     nodes = strain_nodes(x, rec.Q)
     edges = np.unique(
-        np.concatenate([[0], [int(np.argmin(np.abs(x - v))) for v in nodes], [x.size - 1]])
+        # int: a field with no strain node gives an empty list, which would make it float
+        np.array([0, *(int(np.argmin(np.abs(x - v))) for v in nodes), x.size - 1], dtype=int)
     )
     ii, jj = edges[:-1], edges[1:]
     Z = spec.coefficients[:, :, 0].mean(axis=0)

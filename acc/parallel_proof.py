@@ -1,84 +1,25 @@
 """The best design of at most ``N`` segments in parallel on one load, proven on the grid.
 
-A design ``e`` (segments ``(i_n, j_n)``, polarities ``s_n``) has mean power ``(2 theta^2 w
-/ c) Phi(e, u)`` on a load ``u = w R C`` (:mod:`acc.periodic`, :mod:`acc.wiring`):
+The search is :mod:`acc.wired_proof`'s; this module gives it the parallel objective
+``|D|^2 / L`` (``D = sum_n s_n (c(j_n) - c(i_n))``, ``L`` the segments' length):
 
-    Phi(e, u) = sum_k phi_k(u) mean_p |A_kp|^2 / L,   phi_k(u) = k^2 u / (1 + k^2 u^2),
-
-``A = sum_n s_n (c(j_n) - c(i_n))`` the stations' Fourier coefficients ``c`` summed over
-the segments, ``L`` their length. The best load lies in ``u in [1/K, 1]``. The search
-covers that range with intervals of ``ln u``; on each, ``phi_k`` is bounded by its
-largest value ``phibar_k``, so ``Phi <= |A_w|^2 / L`` with ``A_w`` the coefficients
-weighted by ``sqrt(phibar_k / P)``: one real vector a design.
-
-The weighted stations' vectors lie close to a few directions (the beam bends in a few
-shapes). Their principal components split each station's vector into ``r`` coordinates
-``y`` and a residual ``e`` orthogonal to them, so ``|A_w|^2 = |y_e|^2 + |E_e|^2``:
-
-- the residual part is bounded over all designs by ``max (sum_n |e_j - e_i|)^2 / L``,
-  which separates over the segments (``S^2 / L = max_mu (2 mu S - mu^2 L)``, a grid of
-  ``mu``, :func:`acc.segments._dp`);
-- the principal part is ``max over unit z of (z . y_e)^2 / L``. For a fixed ``z`` the
-  best design of every total length is one dynamic programme over the stations (a
-  segment adds ``s (g_j - g_i)``, ``g = y z``), and ``H(z) = max_e (z . y_e)_+^2 / L`` is
-  convex in ``z``. Over a spherical simplex with vertices ``v`` and chords at most
-  ``delta``, every direction is ``t / |t|`` with ``t`` in the flat simplex, ``|t|^2 >= 1
-  - delta^2 (1 - 1/m) / 2``, so ``H <= max_v H(v) / min |t|^2``: a bound whose slack is
-  second order in ``delta``, as the peak of ``H`` is.
-
-Branch and bound splits the simplices (longest chord first) whose bound exceeds the best
-design found by more than ``rtol``, and the load intervals that take too many simplices.
-Designs met on the way (the vertices' best designs) are evaluated exactly (every
-harmonic and period, the best load) and replace the best when better. The result is
-optimal on the grid within ``rtol``: no parallel design of at most ``N`` segments has
-more power than ``upper_bound_W``.
+- at a direction ``z`` the best design of every total length is one dynamic programme
+  over the stations (a segment adds ``s (g_j - g_i)``, ``g = y z``,
+  :func:`length_programme`), which gives ``H(z) = max_e (z . y_e)_+^2 / L`` exactly;
+- the residual part is bounded by ``max (sum_n |e_j - e_i|)^2 / L``, which separates over
+  the segments (``S^2 / L = max_mu (2 mu S - mu^2 L)``, a grid of ``mu``,
+  :func:`acc.segments._dp`).
 """
 
 from __future__ import annotations
 
-import heapq
-import math
-import time
-from dataclasses import dataclass
-
 import numpy as np
 
 from .periodic import LimitCycleSpectrum
-from .segments import _dp, _mu_grid_factor
-from .wiring import design_power
+from .segments import _dp, _mu_grid_factor, separated
+from .wired_proof import Search, WiredProof, difference_norms, pair_lengths, prove
 
-__all__ = ["ParallelProof", "prove_parallel"]
-
-
-@dataclass(frozen=True)
-class ParallelProof:
-    """The best parallel design found and what the search proved.
-
-    ``segments``: ``((i, j, s), ...)`` station indices and polarities; ``upper_bound_W``:
-    no parallel design of at most ``N`` segments has more power; ``load_intervals``:
-    intervals of ``ln u`` searched; ``vertices``: dynamic programmes run.
-    """
-
-    segments: tuple[tuple[int, int, int], ...]
-    power_W: float
-    R_Ohm: float
-    upper_bound_W: float
-    load_intervals: int
-    vertices: int
-    seconds: float
-
-    @property
-    def gap_percent(self) -> float:
-        return 100.0 * (1.0 - self.power_W / self.upper_bound_W)
-
-
-def _weighted_stations(spec: LimitCycleSpectrum, phibar: np.ndarray) -> np.ndarray:
-    """Every station's coefficients weighted by ``sqrt(phibar_k / P)``, as real vectors
-    ``(n, 2 P K)``, centred (designs see differences only)."""
-    C = spec.coefficients  # (P, n, K)
-    W = (C * np.sqrt(phibar / C.shape[0])).transpose(1, 0, 2).reshape(C.shape[1], -1)
-    F = np.concatenate([W.real, W.imag], axis=1)
-    return F - F.mean(axis=0)
+__all__ = ["ParallelSearch", "length_programme", "prove_parallel"]
 
 
 def length_programme(g: np.ndarray, N: int, gap: int) -> np.ndarray:
@@ -128,10 +69,8 @@ def _vertex_values(y: np.ndarray, V: np.ndarray, h: float, N: int, gap: int):
 
 def _residual_bound(e: np.ndarray, x: np.ndarray, N: int, gap: int, ratio: float = 1.02):
     """A proven bound on ``max over designs of (sum_n |e_j - e_i|)^2 / L``."""
-    sq = np.sum(e * e, axis=1)
-    beta = np.sqrt(np.maximum(sq[:, None] + sq[None, :] - 2.0 * e @ e.T, 0.0))
-    L = x[None, :] - x[:, None]
-    valid = L > 0
+    beta = difference_norms(e)
+    L, valid = pair_lengths(x)
     if not np.any(beta[valid] > 0):
         return 0.0
     ratio_max = np.max(np.where(valid, beta / np.where(valid, L, 1.0), 0.0))
@@ -141,257 +80,27 @@ def _residual_bound(e: np.ndarray, x: np.ndarray, N: int, gap: int, ratio: float
     mus = np.geomspace(lo, hi, int(np.ceil(np.log(hi / lo) / np.log(ratio))) + 2)
     best = 0.0
     for batch in np.array_split(mus, max(1, mus.size // 8)):
-        mu = batch[:, None, None]
-        G = np.where(valid, 2.0 * mu * beta - mu * mu * L, -np.inf)
+        G = separated(beta, L, valid, batch[:, None, None], "parallel")
         for values, _ in _dp(G, N, gap):
             best = max(best, float(values.max()))
     return best / _mu_grid_factor(ratio)  # the grid point nearest a design's own mu
 
 
-def _min_norm_sq(S: np.ndarray) -> float:
-    """A lower bound on ``|t|^2`` over the flat simplex of unit vertices ``S (m, r)``."""
-    d = np.linalg.norm(S[:, None] - S[None], axis=-1).max()
-    return max(1.0 - 0.5 * d * d * (1.0 - 1.0 / S.shape[0]), 1e-300)
+class ParallelSearch(Search):
+    """The parallel wiring's hooks for :class:`acc.wired_proof.Search`."""
 
+    wiring = "parallel"
 
-def _design_of(g, x, N, gap, mu):
-    """The designs that maximise ``sum_n 2 mu |g_j - g_i| - mu^2 L_n`` (one per ``m``)."""
-    L = x[None, :] - x[:, None]
-    dg = g[None, :] - g[:, None]
-    G = np.where(L > 0, 2.0 * mu * np.abs(dg) - mu * mu * L, -np.inf)
-    return [
-        tuple((i, j, 1 if dg[i, j] >= 0 else -1) for i, j in segs[0])
-        for _, segs in _dp(G[None], N, gap)
-    ]
+    def vertex_values(self, y, V):
+        return _vertex_values(y, V, self.h, self.N, self.gap)
 
-
-class _Search:
-    """The state shared by the load intervals: the best design and the bound so far."""
-
-    def __init__(self, spec, x, c, theta, N, gap, rtol, start, max_vertices, log):
-        self.max_vertices, self.log = max_vertices, log
-        self.spec, self.x, self.c, self.theta = spec, x, c, theta
-        self.N, self.gap, self.rtol = N, gap, rtol
-        self.h = float(x[1] - x[0])
-        self.scale = 2.0 * theta**2 * spec.omega / c
-        self.best, self.best_design, self.best_R = -np.inf, None, float("nan")
-        self.bound = -np.inf  # the largest bound of what was pruned
-        self.vertices = 0
-        self.seen: set = set()
-        for d in start:
-            self.consider(d)
-
-    @property
-    def threshold(self) -> float:
-        return self.best * (1.0 + self.rtol)
-
-    def consider(self, design) -> None:
-        design = tuple(sorted(design))
-        if design in self.seen or not design:
-            return
-        self.seen.add(design)
-        a = np.array(design)
-        P, R = design_power(
-            self.spec, self.x, self.c, self.theta, a[None, :, 0], a[None, :, 1], a[None, :, 2],
-            "parallel",
-        )  # fmt: skip
-        if float(P[0]) > self.best:
-            self.best, self.best_design, self.best_R = float(P[0]), design, float(R[0])
-
-    def _components(self, lo: float, hi: float):
-        """The weighted stations of the loads ``ln u in [lo, hi]`` and their SVD."""
-        k = self.spec.harmonics
-        uk = np.clip(1.0 / k, math.exp(lo), math.exp(hi))
-        F = _weighted_stations(self.spec, k * k * uk / (1.0 + k * k * uk * uk))
-        return F, np.linalg.svd(F, full_matrices=False)
-
-    def seed(self, lo: float, hi: float, r: int) -> None:
-        """Designs to start from: those of the first ``r`` components' axes."""
-        _, (U, S, _) = self._components(lo, hi)
-        r = min(r, S.size)
-        y = U[:, :r] * S[:r]
-        H, mu = _vertex_values(y, np.eye(r), self.h, self.N, self.gap)
-        self.vertices += r
-        for q in range(r):
-            for d in _design_of(y[:, q], self.x, self.N, self.gap, mu[q]):
-                self.consider(d)
-
-    def interval(self, lo: float, hi: float, modes, node_caps, final: bool) -> bool:
-        """Bound the designs whose best load lies in ``ln u in [lo, hi]``.
-
-        The fewest principal components are tried first (a sphere of fewer dimensions
-        takes far fewer simplices), more when the residual's bound leaves no room under
-        the tolerance or the simplices run out (``node_caps``, one a component count).
-        Returns True when the interval is done: proven within ``rtol``, or ``final``
-        (then the last bound is kept even if it is not within ``rtol``)."""
-        F, (U, S, Vt) = self._components(lo, hi)
-        last = -np.inf
-        # the most components only once the interval is as narrow as it gets: halving
-        # an interval costs less than a sphere of one more dimension
-        top = modes[1] if final else max(modes[0], modes[1] - 1)
-        for r, cap in zip(range(modes[0], top + 1), node_caps, strict=False):
-            r = min(r, S.size)
-            y = U[:, :r] * S[:r]
-            extra = self.scale * _residual_bound(F - y @ Vt[:r], self.x, self.N, self.gap)
-            if extra > 3.0 * self.rtol * self.best and r < min(modes[1], S.size):
-                continue  # the residual alone would keep the bound above the tolerance
-            proven, bound, nodes = self._sphere(y, extra, cap)
-            last = bound
-            if self.log:
-                self.log(
-                    f"ln u [{lo:+.3f}, {hi:+.3f}]: {'proven' if proven else 'open'} with {r}"
-                    f" components (residual {100 * extra / self.best:.3f} %), {nodes}"
-                    f" simplices, best {self.best:.6g} W, bound {bound:.6g} W"
-                )
-            if proven:
-                self.bound = max(self.bound, bound)
-                return True
-            if r >= S.size or bound - self.threshold > extra:
-                break  # not the residual: the interval's width (or the simplices) is
-        if final:
-            self.bound = max(self.bound, last)
-        return final
-
-    def _sphere(self, y: np.ndarray, extra: float, node_cap: int):
-        """Branch and bound over the half sphere of ``y``'s directions: ``(proven, bound,
-        simplices)``; not proven when ``node_cap`` simplices were split or the smallest
-        could not bring the bound under the tolerance (the bound then holds but is
-        not within it)."""
-        r = y.shape[1]
-        # the half sphere z_1 >= 0 (a design and its polarities flipped are one)
-        signs = np.array(np.meshgrid(*[[1.0, -1.0]] * (r - 1), indexing="ij")).reshape(r - 1, -1)
-        faces = [np.diag(np.r_[1.0, s]) for s in signs.T]
-        Hp, _ = _vertex_values(y, np.eye(r), self.h, self.N, self.gap)
-        Hn, _ = _vertex_values(y, -np.eye(r), self.h, self.N, self.gap)
-        self.vertices += 2 * r
-        heap, count, nodes = [], 0, 0
-        bound, stuck = -np.inf, False
-
-        def push(S, H):
-            nonlocal count, bound, stuck
-            flat = _min_norm_sq(S)
-            ub = self.scale * H.max() / flat + extra
-            if ub <= self.threshold:
-                bound = max(bound, ub)
-            elif flat >= 1.0 - 0.25 * self.rtol:  # as tight as a simplex gets
-                bound, stuck = max(bound, ub), True
-            else:
-                count += 1
-                heapq.heappush(heap, (-ub, count, S, H))
-
-        for S in faces:
-            push(S, np.where(np.diag(S) > 0, Hp, Hn))
-        while heap:
-            if -heap[0][0] <= self.threshold:  # the best rose: the rest is pruned
-                bound = max(bound, -heapq.heappop(heap)[0])
-                continue
-            if nodes >= node_cap or self.vertices >= self.max_vertices:
-                return False, max(bound, -heap[0][0]), nodes
-            popped = [heapq.heappop(heap) for _ in range(min(48, len(heap)))]
-            mids, chords = [], []
-            for _, _, S, _ in popped:
-                D = np.linalg.norm(S[:, None] - S[None], axis=-1)
-                a, b = np.unravel_index(np.argmax(D), D.shape)
-                m = S[a] + S[b]
-                mids.append(m / np.linalg.norm(m))
-                chords.append((a, b))
-            mids = np.array(mids)
-            Hm, mu = _vertex_values(y, mids, self.h, self.N, self.gap)
-            self.vertices += len(mids)
-            nodes += len(popped)
-            q = int(np.argmax(Hm))
-            if self.scale * Hm[q] > self.best:  # the vertex's design may beat the best
-                for d in _design_of(y @ mids[q], self.x, self.N, self.gap, mu[q]):
-                    self.consider(d)
-            for (_, _, S, H), (a, b), m, hm in zip(popped, chords, mids, Hm, strict=True):
-                for drop in (a, b):
-                    S2, H2 = S.copy(), H.copy()
-                    S2[drop], H2[drop] = m, hm
-                    push(S2, H2)
-        return not stuck, bound, nodes
+    def residual_bound(self, e):
+        return _residual_bound(e, self.x, self.N, self.gap)
 
 
 def prove_parallel(
-    spec: LimitCycleSpectrum,
-    x,
-    c: float,
-    theta: float,
-    N: int,
-    gap: int,
-    *,
-    start=(),
-    rtol: float = 2e-3,
-    modes: tuple[int, int] = (3, 5),
-    intervals: int = 64,
-    node_caps=(2_000, 6_000, 12_000),
-    min_width: float = 0.01,
-    max_vertices: int = 200_000,
-    log=None,
-) -> ParallelProof:
+    spec: LimitCycleSpectrum, x, c: float, theta: float, N: int, gap: int, **options
+) -> WiredProof:
     """The best parallel design of at most ``N`` segments, within ``rtol`` of a proven
-    bound (see the module docstring).
-
-    Parameters
-    ----------
-    spec : LimitCycleSpectrum
-    x : (n,) array, m
-        Equally spaced stations.
-    c : float, F/m
-    theta : float, N m/V
-    N : int
-        Segments.
-    gap : int
-        Least station steps between neighbouring segments.
-    start : iterable of designs ``((i, j, s), ...)``
-        Designs to start from (the better the start, the sooner the search ends).
-    rtol : float
-        The bound may lie this share above the design.
-    modes : (int, int)
-        The fewest and most principal components searched exactly; the rest is
-        bounded.
-    intervals, node_caps, min_width
-        The load range's first split into intervals of ``ln u``; the simplices a
-        sphere of each component count may take before more components are tried
-        (and, after the most, the interval is halved); the width below which an
-        interval is not halved.
-    max_vertices : int
-        The search's budget of dynamic programmes. When it runs out, the bound holds
-        but may lie more than ``rtol`` above the design (see ``gap_percent``).
-    log : callable, optional
-        Called with a line of progress after each load interval.
-    """
-    x = np.asarray(x, dtype=float)
-    steps = np.diff(x)
-    if not np.allclose(steps, steps[0], rtol=1e-9, atol=0):
-        raise ValueError("x: the stations must be equally spaced")
-    if int(N) != N or N < 1:
-        raise ValueError(f"N: must be a positive integer, got {N!r}")
-    t0 = time.perf_counter()
-    K = spec.coefficients.shape[-1]
-    i, j = np.triu_indices(x.size, 1)
-    Z = spec.coefficients[:, :, 0].mean(axis=0)
-    q = int(np.argmax(np.abs(Z[j] - Z[i]) ** 2 / (x[j] - x[i])))
-    start = [((int(i[q]), int(j[q]), 1),), *start]  # the first harmonic's best range
-    search = _Search(spec, x, c, theta, int(N), int(gap), float(rtol), start, max_vertices, log)
-    edges = np.linspace(math.log(1.0 / K) - 0.05, 0.05, intervals + 1)
-    todo = list(zip(edges[:-1], edges[1:], strict=True))
-    for lo, hi in todo:  # a first look at every interval: its axes' designs
-        search.seed(lo, hi, modes[0])
-    done = 0
-    while todo:
-        lo, hi = todo.pop()
-        if search.interval(lo, hi, modes, node_caps, final=hi - lo <= min_width):
-            done += 1
-        else:  # the interval's own width may keep the bound up: halve it
-            mid = 0.5 * (lo + hi)
-            todo += [(lo, mid), (mid, hi)]
-    bound = float(max(search.bound, search.best))
-    return ParallelProof(
-        segments=search.best_design,
-        power_W=search.best,
-        R_Ohm=search.best_R,
-        upper_bound_W=bound,
-        load_intervals=done,
-        vertices=search.vertices,
-        seconds=time.perf_counter() - t0,
-    )
+    bound: :func:`acc.wired_proof.prove` with the parallel hooks (same options)."""
+    return prove(ParallelSearch, spec, x, c, theta, N, gap, **options)

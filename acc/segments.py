@@ -141,6 +141,18 @@ def _mu_grid_factor(ratio: float) -> float:
     return float(1.0 - (np.sqrt(ratio) - 1.0) ** 2)
 
 
+def separated(A, L, valid, mu, wiring: str):
+    """Each station pair's share of ``2 mu S - mu^2 A`` (``S^2 / A`` is its maximum over
+    ``mu``): ``2 mu A_ij - mu^2 L_ij`` in parallel (``A = L``), ``(2 mu A_ij - mu^2) /
+    L_ij`` in series (``A = sum 1 / L``, ``S = sum A_ij / L_ij``); ``-inf`` where
+    ``valid`` is not (no segment). ``mu`` broadcasts (a batch on a leading axis)."""
+    if wiring == "parallel":
+        G = 2.0 * mu * A - mu * mu * L
+    else:
+        G = (2.0 * mu * A - mu * mu) / np.where(valid, L, 1.0)
+    return np.where(valid, G, -np.inf)
+
+
 def _grid_factor(phases: int, ratio: float) -> float:
     """The least share of the optimum that the nearest grid point's separated value holds."""
     return float(np.cos(0.5 * np.pi / phases) ** 2 * _mu_grid_factor(ratio))
@@ -179,11 +191,7 @@ def _phase_search(Z, x, N, gap, wiring, phases, ratio, mu_bounds, tail):
         dR = r[None, :] - r[:, None]
         A = np.abs(dR)
         for batch in np.array_split(mus, max(1, mus.size // 8)):
-            mu = batch[:, None, None]
-            G = 2.0 * mu * A - mu * mu * (L if wiring == "parallel" else 1.0)
-            if wiring == "series":
-                G = G / np.where(valid, L, 1.0)
-            G = np.where(valid, G, -np.inf)
+            G = separated(A, L, valid, batch[:, None, None], wiring)
             for Gm, keep_bound in ((G, False), (G + f * tail[None], True)):
                 for values, segs_b in _dp(Gm, N, gap):
                     if keep_bound:

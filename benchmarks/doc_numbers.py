@@ -370,29 +370,33 @@ def designs_summary() -> str:
 
 
 def wired_proof() -> str:
-    """The parallel optimum proven per condition (benchmarks/wired_proof.py)."""
+    """The wired optima proven per condition and wiring (benchmarks/wired_proof.py)."""
     rec = _load("wired_proof_flag.json")
-    rows = rec["rows"]
     single = {r["condition"]: r["power_optimum_W"] for r in _load("designs_flag.json")["rows"]}
     tol = 100.0 * rec["rtol"]
-    proven = [r for r in rows if r["proven"]]
-    optimal = [r for r in rows if r["study_design_optimal"]]
-    gains = [100.0 * (r["proof_power_W"] / single[r["condition"]] - 1.0) for r in rows]
-    conds = {r["condition"] for r in rows}
-    Ns = sorted({r["segments_allowed"] for r in rows})
-    return "\n".join([
-        f"- {len(conds)} conditions, at most {' and '.join(map(str, Ns))} segments in parallel"
-        f" ({len(rows)} searches, commit {rec['commit']}): {len(proven)} proven within"
-        f" {tol:g} % of their bound (the study's own bounds: "
-        f"{_span([r['study_gap_percent'] for r in rows], '.1f')} %).",
-        f"- The study's parallel design is the proven optimum (within {tol:g} %) in"
-        f" {len(optimal)} of {len(rows)}; {sum(r['segments'] == 1 for r in rows)} of the"
-        f" {len(rows)} optima are one range: the proven designs gain"
-        f" {_span(gains, '+.1f')} % over the best single range.",
-        f"- {_span([r['seconds'] for r in rows], '.0f')} s a search"
-        f" ({_span([r['dynamic_programmes'] for r in rows], 'd')} passes over the stations),"
-        f" one core of the 2-core machine ({rec['ran']}).",
-    ])  # fmt: skip
+    lines = []
+    for wiring in ("parallel", "series"):
+        rows = [r for r in rec["rows"] if r["wiring"] == wiring]
+        if not rows:
+            continue
+        proven = [r for r in rows if r["proven"]]
+        optimal = [r for r in rows if r["study_design_optimal"]]
+        gains = [100.0 * (r["proof_power_W"] / single[r["condition"]] - 1.0) for r in rows]
+        conds = {r["condition"] for r in rows}
+        Ns = sorted({r["segments_allowed"] for r in rows})
+        lines += [
+            f"- {wiring.capitalize()}: {len(conds)} conditions, at most"
+            f" {' and '.join(map(str, Ns))} segments ({len(rows)} searches): {len(proven)}"
+            f" proven within {tol:g} % of their bound (the study's own bounds:"
+            f" {_span([r['study_gap_percent'] for r in rows], '.1f')} %). The study's"
+            f" design is the proven optimum in {len(optimal)} of {len(rows)};"
+            f" {sum(r['segments'] == 1 for r in rows)} of the {len(rows)} optima are one"
+            f" range, and the proven designs gain {_span(gains, '+.1f')} % over the best"
+            f" single range. {_span([r['seconds'] for r in rows], '.0f')} s a search"
+            f" ({_span([r['vertices'] for r in rows], 'd')} directions bounded).",
+        ]
+    lines.append(f"- Commit {rec['commit']}, one core a search ({rec['ran']}).")
+    return "\n".join(lines)
 
 
 def cost_estimate() -> str:

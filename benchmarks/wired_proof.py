@@ -1,18 +1,19 @@
-"""The parallel-wired optimum of every condition of a finished study, proven on the
-station grid (:func:`acc.parallel_proof.prove_parallel`), beside the study's own
-parallel design and its bound (:func:`acc.segments.best_wired`).
+"""The wired optima of every condition of a finished study, proven on the station grid
+(:func:`acc.parallel_proof.prove_parallel`, :func:`acc.series_proof.prove_series`),
+beside the study's own design of that wiring and its bound (:func:`acc.segments.best_wired`).
 
     python benchmarks/wired_proof.py results/flag --out benchmarks/measured/wired_proof_flag
 
 Each condition's rotation field is read from ``<condition>/fsi/beam.npz`` and its
-designs from ``designs.json``; the study's parallel design starts the search. One row a
-condition and segment count: the study's power and bound, the proof's design, power and
-bound, the seconds and dynamic programmes it took.
+designs from ``designs.json``; the study's design of the wiring starts the search. One
+row a condition, wiring and segment count: the study's power and bound, the proof's
+design, power and bound, the seconds and vertices it took.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import time
 from pathlib import Path
@@ -25,11 +26,14 @@ from acc.parallel_proof import prove_parallel
 from acc.periodic import limit_cycle_spectrum
 from acc.record import load_record
 from acc.segments import _gap_stations
+from acc.series_proof import prove_series
+
+PROVE = {"parallel": prove_parallel, "series": prove_series}
 
 
-def prove_condition(cond: Path, N: int, rtol: float, log=None) -> dict | None:
+def prove_condition(cond: Path, N: int, rtol: float, wiring: str, log=None) -> dict | None:
     designs = json.loads((cond / "designs.json").read_text())["designs"]
-    row = pick_design(designs, "segmented", "parallel", N)
+    row = pick_design(designs, "segmented", wiring, N)
     if row is None:  # no limit cycle: nothing designed
         return None
     rec = load_record(cond / "fsi" / "beam.npz", 0.0)
@@ -38,13 +42,14 @@ def prove_condition(cond: Path, N: int, rtol: float, log=None) -> dict | None:
     m = len(row["x1_m"])
     start = tuple(zip(at[:m], at[m:], row["polarity"], strict=True))
     t0 = time.perf_counter()
-    proof = prove_parallel(
+    proof = PROVE[wiring](
         spec, rec.x, rec.c, rec.theta, N, _gap_stations(rec.x, MIN_GAP), start=[start],
         rtol=rtol, log=log,
     )  # fmt: skip
     x = rec.x
     return {
         "condition": cond.name,
+        "wiring": wiring,
         "segments_allowed": N,
         "study_power_W": row["power_W"],
         "study_bound_W": row["upper_bound_W"],
@@ -60,7 +65,7 @@ def prove_condition(cond: Path, N: int, rtol: float, log=None) -> dict | None:
         "polarity": [int(s) for _, _, s in proof.segments],
         "R_Ohm": proof.R_Ohm,
         "load_intervals": proof.load_intervals,
-        "dynamic_programmes": proof.vertices,
+        "vertices": proof.vertices,
         "seconds": round(time.perf_counter() - t0, 1),
     }
 
@@ -71,6 +76,10 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="output path without extension")
     ap.add_argument("--segments", type=int, nargs="+", default=[2, 3], help="N (default 2 3)")
     ap.add_argument("--rtol", type=float, default=2e-3, help="the proof's tolerance (0.2 %%)")
+    ap.add_argument(
+        "--wiring", nargs="+", choices=sorted(PROVE), default=["parallel", "series"],
+        help="wirings to prove (default both)",
+    )  # fmt: skip
     ap.add_argument("--only", nargs="*", help="these conditions only")
     ap.add_argument("--quiet", action="store_true", help="no line a load interval")
     args = ap.parse_args(argv)
@@ -81,16 +90,16 @@ def main(argv=None):
         ap.error(f"study_dir: no <condition>/designs.json under {args.study_dir}")
     rows = []
     for cond in conds:
-        for N in args.segments:
+        for wiring, N in itertools.product(args.wiring, args.segments):
 
-            def log(msg, name=cond.name, N=N):
-                print(f"{name} N={N}: {msg}", flush=True)
+            def log(msg, name=cond.name, N=N, wiring=wiring):
+                print(f"{name} {wiring} N={N}: {msg}", flush=True)
 
-            row = prove_condition(cond, N, args.rtol, None if args.quiet else log)
+            row = prove_condition(cond, N, args.rtol, wiring, None if args.quiet else log)
             if row:
                 rows.append(row)
                 print(
-                    f"{cond.name} N={N}: {row['proof_power_W']:.6g} W, bound"
+                    f"{cond.name} {wiring} N={N}: {row['proof_power_W']:.6g} W, bound"
                     f" {row['proof_bound_W']:.6g} W ({row['proof_gap_percent']:.3f} %; the"
                     f" study's {row['study_gap_percent']:.2f} %), {row['seconds']} s",
                     flush=True,

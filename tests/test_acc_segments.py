@@ -7,10 +7,10 @@ import itertools
 
 import numpy as np
 import pytest
+from brute_designs import brute_wired
 
 from acc.periodic import limit_cycle_spectrum
 from acc.segments import best_segments, best_separate, pair_power_matrix
-from acc.wiring import design_power
 
 F = 15.0
 THETA, CPL = -5.0e-3, 2.6e-4
@@ -78,14 +78,7 @@ def test_the_wired_search_matches_brute_force_and_its_bound_holds():
         found = best_segments(spec, x, CPL, THETA, N, pair_power=(P, Rm))
         assert found["separate"].power_W == pytest.approx(_brute_separate(P, N, 1), rel=1e-9)
         for wiring in ("parallel", "series"):
-            best = -np.inf
-            for m in range(1, N + 1):
-                E = np.array(list(itertools.combinations(range(x.size), 2 * m)))
-                for s in itertools.product((1, -1), repeat=m):
-                    p, _ = design_power(
-                        spec, x, CPL, THETA, E[:, 0::2], E[:, 1::2], np.array(s)[None, :], wiring
-                    )
-                    best = max(best, float(p.max()))
+            best, _ = brute_wired(spec, x, CPL, THETA, N, 1, wiring)
             d = found[wiring]
             assert d.power_W == pytest.approx(best, rel=1e-6)
             assert best <= d.upper_bound_W * (1 + 1e-9)

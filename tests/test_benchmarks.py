@@ -161,16 +161,15 @@ def test_the_tip_spectrum_tells_a_two_frequency_motion_from_a_limit_cycle():
 def test_the_wired_proof_improves_on_a_studys_design_and_proves_its_own(tmp_path):
     """A condition whose recorded parallel design is a poor one: the proof starts from it,
     finds the brute-force optimum and records both."""
-    import itertools
     import json
 
     import numpy as np
 
     sys.path.insert(0, str(ROOT / "benchmarks"))
     import wired_proof
+    from brute_designs import brute_wired
 
     from acc.periodic import limit_cycle_spectrum
-    from acc.wiring import design_power
 
     f, theta, c = 15.0, -5.0e-3, 2.6e-4
     x = np.linspace(0.12, 0.70, 13)  # equally spaced, 48 mm apart: the 2 mm gap is 1 step
@@ -190,16 +189,13 @@ def test_the_wired_proof_improves_on_a_studys_design_and_proves_its_own(tmp_path
     (cond / "designs.json").write_text(json.dumps({"designs": [poor]}))
     out = tmp_path / "proof"
     wired_proof.main([str(tmp_path / "study"), "--out", str(out), "--segments", "2", "--quiet"])
-    (row,) = json.loads(out.with_suffix(".json").read_text())["rows"]
+    rows = json.loads(out.with_suffix(".json").read_text())["rows"]
+    # the series row has no study design to start from: only the parallel one is recorded
+    (row,) = rows
+    assert row["wiring"] == "parallel"
 
     spec = limit_cycle_spectrum(t, x, Q)  # as the script takes it
-    best = -np.inf
-    for m in (1, 2):
-        E = np.array(list(itertools.combinations(range(x.size), 2 * m)))
-        for s in itertools.product((1, -1), repeat=m):
-            p, _ = design_power(spec, x, c, theta, E[:, 0::2], E[:, 1::2], np.array(s)[None, :],
-                                "parallel")  # fmt: skip
-            best = max(best, float(p.max()))
+    best, _ = brute_wired(spec, x, c, theta, 2, 1, "parallel")
     assert row["proof_power_W"] == pytest.approx(best, rel=2e-3)
     assert row["proof_bound_W"] >= best * (1 - 1e-12)
     assert row["proven"] is True and row["study_design_optimal"] is False

@@ -95,6 +95,10 @@ rule designs:
         choices=expand(f"{COND_DIR}/acc/{{study}}/choice_{{study}}.json", study=STUDIES, allow_missing=True),
     output:
         designs=f"{COND_DIR}/designs.json",
+    params:
+        # the proofs of the wired designs' optimality: minutes a condition (off by default)
+        prove=config.get("designs", {}).get("prove", False),
+        prove_rtol=config.get("designs", {}).get("prove_rtol", 2.0e-3),
     log:
         f"logs/{NAME}/{{condition}}/designs.log",
     conda:

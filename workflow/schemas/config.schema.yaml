@@ -109,4 +109,24 @@ properties:
       a warm-started range runs until its voltage settles (time.settle), at most this
       many limit-cycle periods
     default: 12
+  designs:
+    type: object
+    additionalProperties: false
+    description: the designs beyond the paper's question (rule designs)
+    properties:
+      prove:
+        type: boolean
+        description: >-
+          prove each wired (parallel, series) segmented design optimal on the station
+          grid within prove_rtol (acc.parallel_proof, acc.series_proof), and put the
+          proven bound in the design table instead of the search's; minutes a
+          condition and wiring, so off by default
+        default: false
+      prove_rtol:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 0.1
+        description: the share the proven bound may lie above the design
+        default: 2.0e-3
+    default: {}
 required: [name, scene, accuracy, accuracy_levels, conditions, studies]

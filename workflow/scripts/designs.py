@@ -24,7 +24,7 @@ from peh_io import write_text  # noqa: E402
 from peh_signals import NotLimitCycleError, lco_period  # noqa: E402
 
 
-def one_condition(record, choices, out):
+def one_condition(record, choices, out, prove_rtol=None):
     rec = load_record(record, 0.0)
     if rec.outcome is not None:  # no flutter: nothing to harvest, nothing to design
         write_text(out, json.dumps({"outcome": rec.outcome, "designs": []}, indent=1))
@@ -36,7 +36,7 @@ def one_condition(record, choices, out):
             chosen[f"ACC {ch['study']} study"] = ch["chosen"]
     named = {name: (c["x1_m"], c["x2_m"]) for name, c in chosen.items()}
     try:
-        rows = condition_designs(rec, named=named)
+        rows = condition_designs(rec, named=named, prove_rtol=prove_rtol)
     except NotLimitCycleError as exc:  # a record that ends before its limit cycle settles
         write_text(out, json.dumps({"outcome": str(exc), "designs": []}, indent=1))
         return
@@ -164,4 +164,5 @@ if __name__ == "__main__":
     if "design_map" in sm.output.keys():
         gather(list(sm.input.designs), sm.input.robust, sm.output.table, sm.output.design_map)
     else:
-        one_condition(sm.input.record, list(sm.input.choices), sm.output.designs)
+        rtol = sm.params.prove_rtol if sm.params.prove else None
+        one_condition(sm.input.record, list(sm.input.choices), sm.output.designs, rtol)

@@ -1,0 +1,168 @@
+"""The best design of at most ``N`` segments in series on one load, proven on the grid.
+
+The search is :mod:`acc.wired_proof`'s; this module gives it the series objective
+``|sum_n s_n D_n / L_n|^2 / W`` with ``W = sum_n 1 / L_n`` (the segments' capacitances in
+series, :mod:`acc.wiring`). At a direction ``z``, with ``g = y z`` and the polarities
+that suit each segment, ``H(z) = max_e B^2 / W``, ``B = sum_n |g_j - g_i| / L_n``.
+
+``B^2 / W`` does not separate over the segments, but ``2 mu B - mu^2 W = sum_n (2 mu
+|g_j - g_i| - mu^2) / L_n`` does, and one dynamic programme over station pairs gives its
+maximum ``D(mu)`` over all designs. Every design ``e`` with ``m = B / W`` in a bracket
+``[mu_a, mu_b]`` satisfies both ``W (2 mu_a m - mu_a^2) <= D(mu_a)`` and the same at
+``mu_b``, so its value ``m^2 W`` is at most
+
+    max over m in [mu_a, mu_b] of m^2 min(D_a / (mu_a (2 m - mu_a)), D_b / (mu_b (2 m - mu_b))),
+
+whose first term rises and second falls in ``m``: the maximum is where they cross, or
+at an end. ``m`` is a mean of the segments' slopes ``|g_j - g_i| / L_n``, so it lies
+below the largest step's slope ``s``, and ``B <= N s``: designs with ``m < mu_0`` are
+worth less than ``mu_0 N s``. Brackets are halved (geometrically) where their bound
+stands above the best ``D`` found until the vertex's bound is within ``eps`` of it, or
+below the value the search needs (``stop``). ``max_mu D(mu)`` is itself a design's
+value, so the bound is as tight as the brackets are narrow.
+
+The residual part is bounded the same way, with the norms ``|e_j - e_i|`` in place of
+``|g_j - g_i|`` (the triangle inequality).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .periodic import LimitCycleSpectrum
+from .segments import separated
+from .wired_proof import Search, WiredProof, difference_norms, pair_lengths, prove
+
+__all__ = ["SeriesSearch", "prove_series", "bracket_bound", "series_bounds"]
+
+_FIRST_RATIO = 1.8  # the first brackets' width; a bracket needs mu_b < 2 mu_a
+_SPLITS = 4  # brackets halved a vertex and round
+_ROUNDS = 40
+_CHUNK = 16  # pair matrices a dynamic programme takes at once
+
+
+def _pair_dp_values(G: np.ndarray, N: int, gap: int) -> np.ndarray:
+    """The best sum of ``G[b, i_n, j_n]`` over at most ``N`` ordered segments with
+    ``i_{n+1} - j_n >= gap``: ``(B,)``, values only (:func:`acc.segments._dp` traces)."""
+    B, n, _ = G.shape
+    best = np.full(B, -np.inf)
+    F = None
+    for m in range(N):
+        if m == 0:
+            end = G.max(axis=1)
+        else:
+            before = np.full((B, n), -np.inf)
+            before[:, gap:] = F[:, : n - gap]
+            end = (before[:, :, None] + G).max(axis=1)
+        F = np.maximum.accumulate(end, axis=1)
+        np.maximum(best, F[:, -1], out=best)
+    return best
+
+
+def bracket_bound(mu_a, mu_b, D_a, D_b):
+    """The largest ``B^2 / W`` of a design with ``B / W`` in ``[mu_a, mu_b]`` (``mu_b < 2
+    mu_a``) when every design has ``2 mu B - mu^2 W <= D`` at both ends (arrays)."""
+    mu_a, mu_b = np.asarray(mu_a, float), np.asarray(mu_b, float)
+    D_a, D_b = np.asarray(D_a, float), np.asarray(D_b, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        den = 2.0 * (D_a * mu_b - D_b * mu_a)
+        cross = np.where(den != 0, (D_a * mu_b**2 - D_b * mu_a**2) / den, mu_a)
+        best = np.zeros(np.broadcast(mu_a, mu_b, D_a, D_b).shape)
+        for m in (mu_a, mu_b, np.clip(cross, mu_a, mu_b)):
+            v = m * m * np.minimum(D_a / (mu_a * (2 * m - mu_a)), D_b / (mu_b * (2 * m - mu_b)))
+            best = np.maximum(best, np.nan_to_num(v, nan=0.0))
+    # a negative D at either end: no design's ratio reaches the bracket
+    return np.where((D_a > 0) & (D_b > 0), best, 0.0)
+
+
+def series_bounds(beta_of, count, slope, x, N, gap, stop, eps, ceiling=None):
+    """Upper bounds on ``max over designs of (sum_n beta_n / L_n)^2 / sum_n 1 / L_n`` for
+    ``count`` pair matrices (``beta_of(rows) -> (len(rows), n, n)``, the pairs' values),
+    each to within ``eps`` of the best separated value, or below ``stop``.
+
+    ``slope (count,)``: the largest ``beta`` of neighbouring stations over their step
+    (no mean slope exceeds it). With a ``ceiling`` (the value a bound is compared with)
+    a value well below it is bounded only a quarter of the way up to it: a simplex
+    whose vertices all lie below the ceiling is pruned without their exact values.
+    Returns ``(U, mu)``:
+    the bounds and the scale ``mu`` of the best separated value found (whose design
+    :func:`acc.segments._dp` traces)."""
+    L, valid = pair_lengths(np.asarray(x, dtype=float))
+    U = N * slope**2  # m <= slope and B <= N slope
+    # a floor above 0: the brackets must start above mu = 0
+    stop = np.maximum(np.broadcast_to(np.asarray(stop, dtype=float), (count,)), 1e-12 * U)
+    mu_best = np.where(slope > 0, slope, 1.0)
+    evaluated: dict[int, dict[float, float]] = {}
+    todo = []
+    for v in range(count):
+        if U[v] <= stop[v] or slope[v] <= 0:
+            continue
+        lo, hi = stop[v] / (N * slope[v]), slope[v]
+        k = max(2, math.ceil(math.log(hi / lo) / math.log(_FIRST_RATIO)) + 1)
+        evaluated[v] = {}
+        todo += [(v, float(m)) for m in np.geomspace(lo, hi, k)]
+    for _ in range(_ROUNDS):
+        if not todo:
+            break
+        for s in range(0, len(todo), _CHUNK):
+            part = todo[s : s + _CHUNK]
+            rows = np.array([v for v, _ in part])
+            mu = np.array([m for _, m in part])[:, None, None]
+            G = separated(beta_of(rows), L, valid, mu, "series")
+            for (v, m), d in zip(part, _pair_dp_values(G, N, gap), strict=True):
+                evaluated[v][m] = float(d)
+        todo = []
+        for v, seen in evaluated.items():
+            mus = np.array(sorted(seen))
+            Ds = np.array([seen[m] for m in mus])
+            lower = float(Ds.max())
+            mu_best[v] = mus[int(np.argmax(Ds))]
+            brackets = bracket_bound(mus[:-1], mus[1:], Ds[:-1], Ds[1:])
+            # below the first bracket: worth less than stop (mu_0 N slope = stop)
+            U[v] = max(float(brackets.max()), float(stop[v]), lower)
+            target = max(lower * (1.0 + eps), float(stop[v]))
+            if ceiling is not None and lower < ceiling:
+                target = max(target, lower + 0.25 * (ceiling - lower))
+            if U[v] <= target:
+                continue
+            wide = np.flatnonzero((brackets > target) & (mus[1:] > mus[:-1] * (1 + 1e-9)))
+            for q in wide[np.argsort(-brackets[wide])][:_SPLITS]:
+                todo.append((v, float(np.sqrt(mus[q] * mus[q + 1]))))
+    return U, mu_best
+
+
+class SeriesSearch(Search):
+    """The series wiring's hooks for :class:`acc.wired_proof.Search`."""
+
+    wiring = "series"
+
+    def vertex_values(self, y, V):
+        g = V @ y.T  # (B, n): each direction's station values
+        slope = np.abs(np.diff(g, axis=1)).max(axis=1) / self.h
+        return series_bounds(
+            lambda rows: np.abs(g[rows][:, None, :] - g[rows][:, :, None]),
+            len(V), slope, self.x, self.N, self.gap, 0.5 * self.ceiling, self.rtol / 8,
+            self.ceiling,
+        )  # fmt: skip
+
+    def residual_bound(self, e):
+        beta = difference_norms(e)
+        n = beta.shape[0]
+        slope = np.array([beta[np.arange(n - 1), np.arange(1, n)].max() / self.h])
+        # a residual this small costs the tolerance little; its value is not needed
+        stop = 0.05 * self.rtol * max(self.best, 0.0) / self.scale
+        U, _ = series_bounds(
+            lambda rows: np.broadcast_to(beta, (len(rows), n, n)),
+            1, slope, self.x, self.N, self.gap, stop, 0.05,
+        )  # fmt: skip
+        return float(U[0])
+
+
+def prove_series(
+    spec: LimitCycleSpectrum, x, c: float, theta: float, N: int, gap: int, **options
+) -> WiredProof:
+    """The best series design of at most ``N`` segments, within ``rtol`` of a proven
+    bound: :func:`acc.wired_proof.prove` with the series hooks (same options)."""
+    return prove(SeriesSearch, spec, x, c, theta, N, gap, **options)
