@@ -148,6 +148,7 @@ class Search:
         self.bound = -np.inf  # the largest bound of what was pruned
         self.vertices = 0
         self.extra = 0.0  # the residual's bound of the interval being searched
+        self._svd: dict = {}  # (lo, hi) -> weighted stations and their SVD (< 1 MB each)
         self.seen: set = set()
         for d in start:
             self.consider(d)
@@ -170,11 +171,14 @@ class Search:
             self.best, self.best_design, self.best_R = float(P[0]), design, float(R[0])
 
     def _components(self, lo: float, hi: float):
-        """The weighted stations of the loads ``ln u in [lo, hi]`` and their SVD."""
-        k = self.spec.harmonics
-        uk = np.clip(1.0 / k, math.exp(lo), math.exp(hi))
-        F = _weighted_stations(self.spec, k * k * uk / (1.0 + k * k * uk * uk))
-        return F, np.linalg.svd(F, full_matrices=False)
+        """The weighted stations of the loads ``ln u in [lo, hi]`` and their SVD (kept:
+        the seed and the interval's search both take it)."""
+        if (lo, hi) not in self._svd:
+            k = self.spec.harmonics
+            uk = np.clip(1.0 / k, math.exp(lo), math.exp(hi))
+            F = _weighted_stations(self.spec, k * k * uk / (1.0 + k * k * uk * uk))
+            self._svd[lo, hi] = F, np.linalg.svd(F, full_matrices=False)
+        return self._svd[lo, hi]
 
     def seed(self, lo: float, hi: float, r: int) -> None:
         """Designs to start from: those of the first ``r`` components' axes."""

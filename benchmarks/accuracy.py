@@ -90,11 +90,19 @@ def two_way_rows(study_dir: Path) -> list[dict]:
     return rows
 
 
+def _one_two_five(value: float, _pos) -> str:
+    """A tick's label on a log axis: only at 1, 2 and 5 times a power of ten."""
+    mantissa = value / 10.0 ** math.floor(math.log10(value) + 1e-9)
+    near = round(mantissa)
+    return f"{value:g}" if near in (1, 2, 5) and abs(mantissa - near) < 1e-6 else ""
+
+
 def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter
 
     qs = ("frequency_hz", "tip_amplitude_m", "voltage_peak_V", "tip_acc_V")
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
@@ -125,6 +133,9 @@ def pareto_figure(rows: list[dict], path: Path, default: str = "coarse") -> None
                 ax.plot(*zip(*front, strict=True), "-", color="C0", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # 1, 2 and 5 a decade: all nine crowd a panel
+            axis.set_major_formatter(FuncFormatter(_one_two_five))
+            axis.set_minor_formatter(FuncFormatter(_one_two_five))
         ax.set_xlabel("core-seconds per simulated period")
         ax.set_ylabel("|error| or |change| (%)")
         ax.set_title(LABELS[q], fontsize=10)

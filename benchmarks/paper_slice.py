@@ -39,6 +39,7 @@ from rows import commit
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "tests/cluster/start_slurm.sh"
 PARTITION = "pehslice"
+CORES = os.cpu_count() or 1  # the one node's: the SLURM on this machine has them all
 #: Snakemake's SLURM executor looks at its jobs' states every 40 s at first
 #: (``init_seconds_before_status_checks``): a job's successors start that much later
 STATUS_POLL_S = 40
@@ -133,7 +134,7 @@ def collect(work: Path) -> dict:
     record = {
         "when": datetime.now().isoformat(timespec="seconds"),
         "commit": ran_at.read_text().strip() if ran_at.exists() else commit(),
-        "machine": f"{os.cpu_count()} cores, one-node SLURM on this machine",
+        "machine": f"{CORES} cores, one-node SLURM on this machine",
         "complete": complete,
         "slice": {
             "condition": next(iter(config["conditions"])),
@@ -171,8 +172,7 @@ def run(args) -> dict:
     configfile = work / "paper_slice.yaml"
     configfile.write_text(yaml.safe_dump(config, sort_keys=False))
     (work / "commit.txt").write_text(commit() + "\n")
-    cores = os.cpu_count() or 1
-    estimate(configfile, work / "estimate.json", cores)
+    estimate(configfile, work / "estimate.json", CORES)
     state = work / "slurm"
     up = subprocess.run([str(START), str(state), PARTITION], capture_output=True, text=True)
     if up.returncode != 0:
@@ -187,7 +187,7 @@ def run(args) -> dict:
             proc = subprocess.run(
                 [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"),
                  "--profile", str(ROOT / "workflow/profiles/slurm"),
-                 "--configfile", str(configfile), "--jobs", str(cores)],
+                 "--configfile", str(configfile), "--jobs", str(CORES)],
                 cwd=work, stdout=log, stderr=subprocess.STDOUT, env=env,
             )  # fmt: skip
     finally:
@@ -239,9 +239,7 @@ def main(argv=None) -> int:
         first = args.collect / "estimate_at_start.json"
         if not first.exists():
             (args.collect / "estimate.json").replace(first)
-        estimate(
-            args.collect / "paper_slice.yaml", args.collect / "estimate.json", os.cpu_count() or 1
-        )
+        estimate(args.collect / "paper_slice.yaml", args.collect / "estimate.json", CORES)
     record = collect(args.collect) if args.collect else run(args)
     write(record, args.out)
     for rule, q in sorted(record["per_job_measured_to_estimate"].items()):
