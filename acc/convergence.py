@@ -33,6 +33,8 @@ __all__ = [
     "merged",
     "level_rule",
     "level_rule_text",
+    "order_band",
+    "two_level_estimates",
 ]
 
 #: mesh levels in order; each has twice the cells of the one before (sqrt 2 a direction)
@@ -268,3 +270,53 @@ def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: fl
         for v in verdicts
     )
     return head + verdict + (f" ({per})." if per else ".")
+
+
+def order_band(rows: list[dict], quantities=RULE_VOLTAGES + ("tip_amplitude_m",)) -> tuple:
+    """The least and largest observed order of three levels over every branch and
+    ``quantities`` where the order is clean (in [0.5, 4]): ``(p_lo, p_hi)`` or None.
+    Below 0.5 a difference is as much noise as trend."""
+    orders = []
+    for branch in sorted({r["branch"] for r in rows}):
+        levels = sorted((r for r in rows if r["branch"] == branch and r["kind"] == "level"),
+                        key=lambda r: LEVELS.index(r["level"]))  # fmt: skip
+        for q in quantities:
+            have = [r[q] for r in levels if r.get(q) is not None]
+            if len(have) >= 3:
+                p = observed_order(have[-3:])
+                if p is not None and 0.5 <= p <= 4.0:
+                    orders.append(p)
+    return (min(orders), max(orders)) if orders else None
+
+
+def two_level_estimates(rows, refs, band, levels=("coarse", "medium"), quantities=RULE_VOLTAGES):
+    """Richardson from two levels refined by RATIO, at an order only known to lie in
+    ``band`` (from a study of three levels, :func:`order_band`): per branch and quantity
+    the estimate at the band's middle, its band (the estimates at the band's ends; the
+    estimate is convex in the order, so ``band_percent`` is the larger side), and its
+    error against ``refs`` (:func:`with_errors`' references, ``"branch:quantity"``).
+
+    A level of its own, as cheap as its two levels: a study that runs both on every
+    condition reports the estimate with its band."""
+    p_lo, p_hi = band
+    by = {(r["branch"], r["level"]): r for r in rows if r["kind"] == "level"}
+    out = []
+    for branch in sorted({r["branch"] for r in rows}):
+        pair = [by.get((branch, lv)) for lv in levels]
+        if any(r is None for r in pair):
+            continue
+        for q in quantities:
+            a, b = (r.get(q) for r in pair)
+            ref = refs.get(f"{branch}:{q}")
+            if a is None or b is None or ref is None:
+                continue
+            at = {p: b + (b - a) / (RATIO**p - 1.0) for p in (p_lo, 0.5 * (p_lo + p_hi), p_hi)}
+            lo, mid, hi = sorted(at.values())[0], at[0.5 * (p_lo + p_hi)], sorted(at.values())[-1]
+            out.append({
+                "branch": branch, "quantity": q, "levels": list(levels), "estimate": mid,
+                "band": [lo, hi], "band_percent": 100.0 * max(mid - lo, hi - mid) / mid,
+                "reference": ref["value"], "reference_how": ref["how"],
+                "error_percent": 100.0 * (mid / ref["value"] - 1.0),
+                "finer_level_error_percent": 100.0 * (b / ref["value"] - 1.0),
+            })  # fmt: skip
+    return out

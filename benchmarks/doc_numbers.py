@@ -170,6 +170,34 @@ def accuracy_rbf_table() -> str:
     return table(rows) + "\n\n" + level_rule_text(rows)
 
 
+def accuracy_two_level() -> str:
+    """Richardson from coarse and medium at an order known only to a band, on the rbf
+    levels (acc.convergence.two_level_estimates)."""
+    from acc.convergence import LABELS, order_band, two_level_estimates
+
+    rows = _load("accuracy_rbf_runs.json")
+    band = order_band(rows)
+    out = two_level_estimates(rows, _load("accuracy_rbf_references.json"), band)
+    cost = {r["condition"]: r["core_s_per_period"] for r in rows if r["kind"] == "level"}
+    lines = [
+        "| branch | quantity | coarse + medium estimate | its band | error | medium's error"
+        " | reference |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in out:
+        lines.append(
+            f"| {r['branch']} | {LABELS[r['quantity']]} | {r['estimate']:.1f} V |"
+            f" {r['band'][0]:.1f}-{r['band'][1]:.1f} V (+-{r['band_percent']:.1f} %) |"
+            f" {r['error_percent']:+.1f} % | {r['finer_level_error_percent']:+.1f} % |"
+            f" {r['reference_how']} |"
+        )
+    pair = [cost.get(f"{b}_{lv}") for b in "fs" for lv in ("coarse", "medium")]
+    lines += ["", f"Orders observed on three levels (clean ones, in [0.5, 4]): {band[0]:.2f}-"
+              f"{band[1]:.2f}; the estimate takes the middle. Its cost is both levels':"
+              f" {_span([c for c in pair if c], '.0f')} core-seconds a period each."]  # fmt: skip
+    return "\n".join(lines)
+
+
 def level_rule() -> str:
     """The default level by the accuracy study's rule (acc.convergence.level_rule)."""
     from acc.convergence import level_rule_text
@@ -543,6 +571,7 @@ def motion_study() -> str:
 
 BLOCKS = {
     "wired_proof": wired_proof,
+    "accuracy_two_level": accuracy_two_level,
     "accuracy_rbf_table": accuracy_rbf_table,
     "motion_study": motion_study,
     "designs_two_way": designs_two_way,

@@ -11,9 +11,11 @@ from acc.convergence import (
     level_rule,
     merged,
     observed_order,
+    order_band,
     richardson,
     run_kind,
     table,
+    two_level_estimates,
     with_errors,
 )
 
@@ -136,3 +138,32 @@ def test_the_level_rule_picks_the_cheapest_level_that_meets_both_parts():
     assert level_rule(rows((-5.0, -2.5, -1.0), shift_medium=5.0))[0] == "medium"  # one step
     chosen, verdicts = level_rule(rows((-6.0, -5.0, -4.0)))
     assert chosen is None and verdicts[-1]["worst_voltage_error_percent"] == 4.0
+
+
+def test_two_levels_extrapolate_within_the_band_of_orders_they_are_given():
+    """Voltages 100 (1 - 0.2 h^p) with p = 1.2 (fast) and 1.4 (slow) on three levels:
+    the band of observed orders is [1.2, 1.4]; the coarse-medium estimate at its middle
+    (1.3) lies within its band of the limit, and the band's ends bracket it, though the
+    medium level alone is 12-14 % low."""
+    rows = []
+    for b, p in (("f", 1.2), ("s", 1.4)):
+        for lvl, x in zip(("coarse", "medium", "fine"), H, strict=False):
+            rows.append(
+                _row(f"{b}_{lvl}", lvl, "level", 0.1, voltage_peak_V=100 * (1 - 0.2 * x**p))
+            )
+    band = order_band(rows, quantities=("voltage_peak_V",))
+    assert band == pytest.approx((1.2, 1.4), rel=1e-9)
+    refs = {"f:voltage_peak_V": {"value": 100.0, "how": "limit"},
+            "s:voltage_peak_V": {"value": 100.0, "how": "limit"}}  # fmt: skip
+    out = two_level_estimates(rows, refs, band, quantities=("voltage_peak_V",))
+    assert [r["branch"] for r in out] == ["f", "s"]
+    for r in out:
+        assert r["band"][0] <= 100.0 <= r["band"][1]
+        assert abs(r["error_percent"]) <= r["band_percent"]
+        assert r["finer_level_error_percent"] < -12.0
+    # an order outside [0.5, 4] (here 0.3, noise) does not widen the band
+    noisy = rows + [_row(f"f_{lvl}", lvl, "level", 0.1, tip_acc_V=100 * (1 - 0.2 * x**0.3))
+                    for lvl, x in zip(("coarse", "medium", "fine"), H, strict=False)]  # fmt: skip
+    assert order_band(noisy, quantities=("voltage_peak_V", "tip_acc_V")) == pytest.approx(
+        (1.2, 1.4)
+    )
