@@ -14,12 +14,14 @@ maximum ``D(mu)`` over all designs. Every design ``e`` with ``m = B / W`` in a b
     max over m in [mu_a, mu_b] of m^2 min(D_a / (mu_a (2 m - mu_a)), D_b / (mu_b (2 m - mu_b))),
 
 whose first term rises and second falls in ``m``: the maximum is where they cross, or
-at an end. ``m`` is a mean of the segments' slopes ``|g_j - g_i| / L_n``, so it lies
-below the largest step's slope ``s``, and ``B <= N s``: designs with ``m < mu_0`` are
-worth less than ``mu_0 N s``. Brackets are halved (geometrically) where their bound
-stands above the best ``D`` found until the vertex's bound is within ``eps`` of it, or
-below the value the search needs (``stop``). ``max_mu D(mu)`` is itself a design's
-value, so the bound is as tight as the brackets are narrow.
+at an end. ``m`` is a mean of the segments' differences ``|g_j - g_i|`` (weights ``1 /
+L_n``), so it lies below the largest difference ``r``; each segment's mean slope lies
+below the largest step's ``s``, so ``B <= N s``: designs with ``m < mu_0`` are worth
+less than ``mu_0 N s``, and none more than ``r N s``. Brackets are halved
+(geometrically) where their bound stands above the best ``D`` found until the vertex's
+bound is within ``eps`` of it, or below the value the search needs (``stop``).
+``max_mu D(mu)`` is itself a design's value, so the bound is as tight as the brackets
+are narrow.
 
 The residual part is bounded the same way, with the norms ``|e_j - e_i|`` in place of
 ``|g_j - g_i|`` (the triangle inequality).
@@ -77,29 +79,30 @@ def bracket_bound(mu_a, mu_b, D_a, D_b):
     return np.where((D_a > 0) & (D_b > 0), best, 0.0)
 
 
-def series_bounds(beta_of, count, slope, x, N, gap, stop, eps, ceiling=None):
+def series_bounds(beta_of, count, slope, spread, x, N, gap, stop, eps, ceiling=None):
     """Upper bounds on ``max over designs of (sum_n beta_n / L_n)^2 / sum_n 1 / L_n`` for
     ``count`` pair matrices (``beta_of(rows) -> (len(rows), n, n)``, the pairs' values),
     each to within ``eps`` of the best separated value, or below ``stop``.
 
     ``slope (count,)``: the largest ``beta`` of neighbouring stations over their step
-    (no mean slope exceeds it). With a ``ceiling`` (the value a bound is compared with)
+    (no mean slope exceeds it); ``spread (count,)``: the largest ``beta`` (no mean of
+    them exceeds it). With a ``ceiling`` (the value a bound is compared with)
     a value well below it is bounded only a quarter of the way up to it: a simplex
     whose vertices all lie below the ceiling is pruned without their exact values.
     Returns ``(U, mu)``:
     the bounds and the scale ``mu`` of the best separated value found (whose design
     :func:`acc.segments._dp` traces)."""
     L, valid = pair_lengths(np.asarray(x, dtype=float))
-    U = N * slope**2  # m <= slope and B <= N slope
+    U = N * slope * spread  # m <= spread and B <= N slope
     # a floor above 0: the brackets must start above mu = 0
     stop = np.maximum(np.broadcast_to(np.asarray(stop, dtype=float), (count,)), 1e-12 * U)
-    mu_best = np.where(slope > 0, slope, 1.0)
+    mu_best = np.where(spread > 0, spread, 1.0)
     evaluated: dict[int, dict[float, float]] = {}
     todo = []
     for v in range(count):
         if U[v] <= stop[v] or slope[v] <= 0:
             continue
-        lo, hi = stop[v] / (N * slope[v]), slope[v]
+        lo, hi = stop[v] / (N * slope[v]), spread[v]
         k = max(2, math.ceil(math.log(hi / lo) / math.log(_FIRST_RATIO)) + 1)
         evaluated[v] = {}
         todo += [(v, float(m)) for m in np.geomspace(lo, hi, k)]
@@ -141,9 +144,10 @@ class SeriesSearch(Search):
     def vertex_values(self, y, V):
         g = V @ y.T  # (B, n): each direction's station values
         slope = np.abs(np.diff(g, axis=1)).max(axis=1) / self.h
+        spread = g.max(axis=1) - g.min(axis=1)
         return series_bounds(
             lambda rows: np.abs(g[rows][:, None, :] - g[rows][:, :, None]),
-            len(V), slope, self.x, self.N, self.gap, 0.5 * self.ceiling, self.rtol / 8,
+            len(V), slope, spread, self.x, self.N, self.gap, 0.5 * self.ceiling, self.rtol / 8,
             self.ceiling,
         )  # fmt: skip
 
@@ -155,7 +159,7 @@ class SeriesSearch(Search):
         stop = 0.05 * self.rtol * max(self.best, 0.0) / self.scale
         U, _ = series_bounds(
             lambda rows: np.broadcast_to(beta, (len(rows), n, n)),
-            1, slope, self.x, self.N, self.gap, stop, 0.05,
+            1, slope, np.array([beta.max()]), self.x, self.N, self.gap, stop, 0.05,
         )  # fmt: skip
         return float(U[0])
 

@@ -118,13 +118,17 @@ def test_the_bracket_bound_holds_for_designs_and_is_tight_where_one_design_sits(
 
 
 def test_the_series_bound_of_a_field_lies_above_every_design_and_near_the_best():
-    # brute force of (sum_n |g_j - g_i| / L_n)^2 / sum_n 1 / L_n over every design
-    x = np.linspace(0.0, 1.0, 12)
+    # brute force of (sum_n |g_j - g_i| / L_n)^2 / sum_n 1 / L_n over every design, on a
+    # long beam (30 m, steps of 2.7 m): the designs' ratio B / W, a mean of differences of
+    # g, then exceeds the largest slope (the ratios a search of slopes alone would miss)
+    x = np.linspace(0.0, 30.0, 12)
     g = np.random.default_rng(5).normal(size=(2, x.size))
     slope = np.abs(np.diff(g, axis=1)).max(axis=1) / (x[1] - x[0])
+    spread = g.max(axis=1) - g.min(axis=1)
     U, _ = series_bounds(
-        lambda rows: np.abs(g[rows][:, None, :] - g[rows][:, :, None]), 2, slope, x, 2, 1, 0.0, 1e-4
-    )
+        lambda rows: np.abs(g[rows][:, None, :] - g[rows][:, :, None]),
+        2, slope, spread, x, 2, 1, 0.0, 1e-4,
+    )  # fmt: skip
     for b in range(2):
         best = 0.0
         for m in (1, 2):
