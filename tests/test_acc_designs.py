@@ -45,3 +45,26 @@ def test_the_proofs_bring_proven_bounds_into_the_design_rows():
     lengths = 0.29 + 0.28  # both flanks but the gap step
     closed = THETA**2 * 2 * np.pi * F * K**2 * lengths / (4 * C)
     assert par["power_W"] == pytest.approx(closed, rel=2e-3)
+
+
+def test_the_designs_rule_passes_the_switch_on(tmp_path):
+    """workflow/scripts/designs.py (rule designs): with designs.prove its rows carry the
+    proofs, without they do not."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "workflow/scripts/designs.py"
+    spec = importlib.util.spec_from_file_location("designs_rule", path)
+    rule = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rule)
+    rec = _tent()
+    np.savez(tmp_path / "beam.npz", t=rec.t, s=rec.x - X0, axial=rec.x, psi=rec.Q.T,
+             theta=THETA, capacitance_per_length=C, resistance=5e4)  # fmt: skip
+    for rtol, proven in ((None, False), (1e-3, True)):
+        out = tmp_path / f"designs_{proven}.json"
+        rule.one_condition(tmp_path / "beam.npz", [], out, rtol)
+        rows = json.loads(out.read_text())["designs"]
+        wired = [r for r in rows if r["design"] == "segmented" and r["wiring"] != "separate"]
+        assert len(wired) == 4  # parallel and series, N = 2 and 3
+        assert all(("proof_seconds" in r) == proven for r in wired)

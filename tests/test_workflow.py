@@ -176,6 +176,8 @@ def test_slurm_profile_dry_run(tmp_path):
         ({"confirm": ["nowhere"]}, "nowhere"),
         ({"time_step_scale": {"nowhere": 1.5}}, "nowhere"),
         ({"time_step_scale": {"slow": -1.0}}, "time_step_scale"),
+        ({"designs": {"proove": True}}, "proove"),
+        ({"designs": {"prove": True, "prove_rtol": 0.5}}, "prove_rtol"),
     ],
 )
 def test_bad_workflow_config_is_refused_naming_the_field(change, named, tmp_path):
