@@ -401,7 +401,6 @@ def wired_proof() -> str:
     """The wired optima proven per condition and wiring (benchmarks/wired_proof.py)."""
     rec = _load("wired_proof_flag.json")
     single = {r["condition"]: r["power_optimum_W"] for r in _load("designs_flag.json")["rows"]}
-    tol = 100.0 * rec["rtol"]
     lines = []
     for wiring in ("parallel", "series"):
         rows = [r for r in rec["rows"] if r["wiring"] == wiring]
@@ -409,6 +408,7 @@ def wired_proof() -> str:
             continue
         proven = [r for r in rows if r["proven"]]
         optimal = [r for r in rows if r["study_design_optimal"]]
+        tol = 100.0 * max(r["rtol"] for r in rows)
         gains = [100.0 * (r["proof_power_W"] / single[r["condition"]] - 1.0) for r in rows]
         conds = {r["condition"] for r in rows}
         Ns = sorted({r["segments_allowed"] for r in rows})
@@ -421,9 +421,11 @@ def wired_proof() -> str:
             f" {sum(r['segments'] == 1 for r in rows)} of the {len(rows)} optima are one"
             f" range, and the proven designs gain {_span(gains, '+.1f')} % over the best"
             f" single range. {_span([r['seconds'] for r in rows], '.0f')} s a search"
-            f" ({_span([r['vertices'] for r in rows], 'd')} directions bounded).",
+            f" ({_span([r['vertices'] for r in rows], 'd')} directions bounded), one core"
+            f" each, commit {', '.join(sorted({r['commit'] for r in rows}))} on the study of"
+            f" {', '.join(sorted({r['study_commit'] for r in rows}))}"
+            f" ({'; '.join(sorted({r['ran'] for r in rows if r['ran']}))}).",
         ]
-    lines.append(f"- Commit {rec['commit']}, one core a search ({rec['ran']}).")
     return "\n".join(lines)
 
 

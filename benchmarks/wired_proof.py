@@ -81,6 +81,11 @@ def main(argv=None):
         help="wirings to prove (default both)",
     )  # fmt: skip
     ap.add_argument("--only", nargs="*", help="these conditions only")
+    ap.add_argument(
+        "--keep", action="store_true",
+        help="keep the rows of an earlier record at --out that this run does not redo",
+    )  # fmt: skip
+    ap.add_argument("--note", default="", help="how the machine was shared, kept in each row")
     ap.add_argument("--quiet", action="store_true", help="no line a load interval")
     args = ap.parse_args(argv)
     conds = sorted(p.parent for p in args.study_dir.glob("*/designs.json"))
@@ -88,6 +93,14 @@ def main(argv=None):
         conds = [c for c in conds if c.name in args.only]
     if not conds:
         ap.error(f"study_dir: no <condition>/designs.json under {args.study_dir}")
+    kept = []
+    if args.keep and Path(args.out).with_suffix(".json").exists():
+        redo = {(c.name, w, N) for c in conds for w in args.wiring for N in args.segments}
+        earlier = json.loads(Path(args.out).with_suffix(".json").read_text())["rows"]
+        kept = [r for r in earlier
+                if (r["condition"], r["wiring"], r["segments_allowed"]) not in redo]  # fmt: skip
+    about = {"commit": commit(), "study_commit": commit(args.study_dir), "rtol": args.rtol,
+             "ran": args.note}  # fmt: skip
     rows = []
     for cond in conds:
         for wiring, N in itertools.product(args.wiring, args.segments):
@@ -97,7 +110,7 @@ def main(argv=None):
 
             row = prove_condition(cond, N, args.rtol, wiring, None if args.quiet else log)
             if row:
-                rows.append(row)
+                rows.append({**row, **about})
                 print(
                     f"{cond.name} {wiring} N={N}: {row['proof_power_W']:.6g} W, bound"
                     f" {row['proof_bound_W']:.6g} W ({row['proof_gap_percent']:.3f} %; the"
@@ -105,9 +118,12 @@ def main(argv=None):
                     flush=True,
                 )
                 # written as it goes: a long run keeps what it proved
-                write_rows(args.out, rows, study=str(args.study_dir), rtol=args.rtol,
-                           commit=commit(), study_commit=commit(args.study_dir))  # fmt: skip
-    print(f"wrote {args.out}.csv/.json: {len(rows)} rows")
+                write_rows(args.out, _sorted(kept + rows), study=str(args.study_dir))
+    print(f"wrote {args.out}.csv/.json: {len(rows)} rows ({len(kept)} kept)")
+
+
+def _sorted(rows):
+    return sorted(rows, key=lambda r: (r["wiring"], r["condition"], r["segments_allowed"]))
 
 
 if __name__ == "__main__":
