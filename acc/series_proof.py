@@ -137,31 +137,46 @@ def series_bounds(beta_of, count, slope, spread, x, N, gap, stop, eps, ceiling=N
 
 
 class SeriesSearch(Search):
-    """The series wiring's hooks for :class:`acc.wired_proof.Search`."""
+    """The series wiring's hooks for :class:`acc.wired_proof.Search`.
+
+    The residual is folded into the vertex values: with ``e`` the stations' residual and
+    ``z`` a direction of the principal part, a design's ``|D|^2 / C`` is at most ``(sum_n
+    c_n / L_n)^2 / W`` with ``c_n = sqrt((z . dy_n)^2 + |de_n|^2)`` (Minkowski: the sum
+    of the segments' (principal, residual) pairs), the series objective of the pair
+    values ``c``. Convex in ``z`` and at most quadratic in its scale, it bounds a
+    spherical simplex as ``H`` does, and it is exact for one segment at its own
+    direction: unlike a residual bounded over all designs apart (the short segments where
+    the residual is steepest), it adds to a design only what that design carries."""
 
     wiring = "series"
+    folds_residual = True
 
     def vertex_values(self, y, V):
         g = V @ y.T  # (B, n): each direction's station values
-        slope = np.abs(np.diff(g, axis=1)).max(axis=1) / self.h
-        spread = g.max(axis=1) - g.min(axis=1)
+        beta2 = 0.0 if self.residual is None else self._residual_norms**2
+        if self.residual is None:
+            slope = np.abs(np.diff(g, axis=1)).max(axis=1) / self.h
+            spread = g.max(axis=1) - g.min(axis=1)
+        else:
+            n = g.shape[1]
+            k = np.arange(n - 1)
+            step = np.sqrt(np.diff(g, axis=1) ** 2 + beta2[k, k + 1])
+            slope = step.max(axis=1) / self.h
+            # every pair's value is at most the spread of g and the largest residual norm
+            spread = np.hypot(g.max(axis=1) - g.min(axis=1), np.sqrt(beta2.max()))
+
+        def pair_values(rows):
+            dg = g[rows][:, None, :] - g[rows][:, :, None]
+            return np.sqrt(dg * dg + beta2)
+
         return series_bounds(
-            lambda rows: np.abs(g[rows][:, None, :] - g[rows][:, :, None]),
-            len(V), slope, spread, self.x, self.N, self.gap, 0.5 * self.ceiling, self.rtol / 8,
-            self.ceiling,
+            pair_values, len(V), slope, spread, self.x, self.N, self.gap,
+            0.5 * self.ceiling, self.rtol / 8, self.ceiling,
         )  # fmt: skip
 
     def residual_bound(self, e):
-        beta = difference_norms(e)
-        n = beta.shape[0]
-        slope = np.array([beta[np.arange(n - 1), np.arange(1, n)].max() / self.h])
-        # a residual this small costs the tolerance little; its value is not needed
-        stop = 0.05 * self.rtol * max(self.best, 0.0) / self.scale
-        U, _ = series_bounds(
-            lambda rows: np.broadcast_to(beta, (len(rows), n, n)),
-            1, slope, np.array([beta.max()]), self.x, self.N, self.gap, stop, 0.05,
-        )  # fmt: skip
-        return float(U[0])
+        self._residual_norms = difference_norms(e)
+        return 0.0  # folded into the vertex values
 
 
 def prove_series(

@@ -110,7 +110,12 @@ class Search:
 
     A wiring supplies two hooks: ``vertex_values`` (an upper bound on ``H`` at unit
     directions, exact or nearly, and the scale ``mu`` of the design attaining it) and
-    ``residual_bound``."""
+    ``residual_bound`` (added to every vertex's bound). A wiring may instead fold the
+    residual into its vertex values (``self.residual``, the stations' residual of the
+    sphere being searched, None while seeding) and bound it by 0 there."""
+
+    #: the residual is folded into the vertex values, not added to them
+    folds_residual = False
 
     wiring = ""
 
@@ -148,6 +153,7 @@ class Search:
         self.bound = -np.inf  # the largest bound of what was pruned
         self.vertices = 0
         self.extra = 0.0  # the residual's bound of the interval being searched
+        self.residual = None  # and its stations' residual vectors
         self._svd: dict = {}  # (lo, hi) -> weighted stations and their SVD (< 1 MB each)
         self.seen: set = set()
         for d in start:
@@ -185,6 +191,7 @@ class Search:
         _, (U, S, _) = self._components(lo, hi)
         r = min(r, S.size)
         y = U[:, :r] * S[:r]
+        self.residual = None  # seeds are the principal part's designs
         H, mu = self.vertex_values(y, np.eye(r))
         self.vertices += r
         for q in range(r):
@@ -207,21 +214,28 @@ class Search:
         for r, cap in zip(range(modes[0], top + 1), node_caps, strict=False):
             r = min(r, S.size)
             y = U[:, :r] * S[:r]
-            extra = self.scale * self.residual_bound(F - y @ Vt[:r])
+            self.residual = F - y @ Vt[:r]
+            extra = self.scale * self.residual_bound(self.residual)
             if extra > 3.0 * self.rtol * self.best and r < min(modes[1], S.size):
                 continue  # the residual alone would keep the bound above the tolerance
             proven, bound, nodes = self._sphere(y, extra, cap)
             last = bound
             if self.log:
+                residual = ("residual folded in" if self.folds_residual
+                            else f"residual {100 * extra / self.best:.3f} %")  # fmt: skip
                 self.log(
                     f"ln u [{lo:+.3f}, {hi:+.3f}]: {'proven' if proven else 'open'} with {r}"
-                    f" components (residual {100 * extra / self.best:.3f} %), {nodes}"
+                    f" components ({residual}), {nodes}"
                     f" simplices, best {self.best:.6g} W, bound {bound:.6g} W"
                 )
             if proven:
                 self.bound = max(self.bound, bound)
                 return True
-            if r >= S.size or bound - self.threshold > extra:
+            if r >= S.size:
+                break
+            if self.folds_residual and not final:
+                break  # the width first: halving costs less than a larger sphere
+            if not self.folds_residual and bound - self.threshold > extra:
                 break  # not the residual: the interval's width (or the simplices) is
         if final:
             self.bound = max(self.bound, last)
