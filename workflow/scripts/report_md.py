@@ -205,8 +205,9 @@ def design_section(study_dir, name, conditions):
         "from psi alone; A the rotation difference's amplitude); what the study's ACC "
         "choice (tip study) harvests at the study's load and at its own best load; the "
         "best 3 segments on their own loads (exact on the stations), and in parallel and "
-        "in series on one load (the best found, and how far below its proven bound); what "
-        "the robust worst-case power design loses here.",
+        "in series on one load (the best found, and how far below its proven bound: the "
+        "phase search's, or with `designs.prove` the proof's, within its tolerance, "
+        "minutes a condition); what the robust worst-case power design loses here.",
         "",
     ]
     body = []
