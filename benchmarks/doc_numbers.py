@@ -409,7 +409,11 @@ def wired_proof() -> str:
         proven = [r for r in rows if r["proven"]]
         optimal = [r for r in rows if r["study_design_optimal"]]
         tol = 100.0 * max(r["rtol"] for r in rows)
-        gains = [100.0 * (r["proof_power_W"] / single[r["condition"]] - 1.0) for r in rows]
+        # against the best single range of the same study's fields (older rows: the record's);
+        # a single range evaluated two ways differs by rounding: that is no loss
+        base = [r.get("single_power_W") or single[r["condition"]] for r in rows]
+        gains = [100.0 * (r["proof_power_W"] / b - 1.0) for r, b in zip(rows, base, strict=True)]
+        gains = [0.0 if abs(g) < 1e-9 else g for g in gains]
         conds = {r["condition"] for r in rows}
         Ns = sorted({r["segments_allowed"] for r in rows})
         lines += [
@@ -426,6 +430,13 @@ def wired_proof() -> str:
             f" {', '.join(sorted({r['study_commit'] for r in rows}))}"
             f" ({'; '.join(sorted({r['ran'] for r in rows if r['ran']}))}).",
         ]
+        split = [(r, g) for r, g in zip(rows, gains, strict=True) if r["segments"] > 1]
+        if split:
+            lines.append(f"  - Where a split wins ({wiring}): " + "; ".join(
+                f"{r['condition']} N = {r['segments_allowed']}: "
+                + ", ".join(f"{'+-'[s < 0]}[{a:.3f}, {b:.3f}]"
+                            for a, b, s in zip(r["x1_m"], r["x2_m"], r["polarity"], strict=True))
+                + f" m, {g:+.2f} %" for r, g in split) + ".")  # fmt: skip
     return "\n".join(lines)
 
 

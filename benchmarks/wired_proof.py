@@ -51,6 +51,7 @@ def prove_condition(cond: Path, N: int, rtol: float, wiring: str, log=None) -> d
         "condition": cond.name,
         "wiring": wiring,
         "segments_allowed": N,
+        "single_power_W": (pick_design(designs, "power optimum") or {}).get("power_W"),
         "study_power_W": row["power_W"],
         "study_bound_W": row["upper_bound_W"],
         "study_gap_percent": 100.0 * (1.0 - row["power_W"] / row["upper_bound_W"]),
