@@ -47,7 +47,7 @@ import time
 from collections import Counter, defaultdict
 from pathlib import Path
 
-import yaml
+from peh_scene.study_config import load_study_config
 
 ROOT = Path(__file__).resolve().parents[1]
 MEASURED = ROOT / "benchmarks/measured"
@@ -106,7 +106,7 @@ def unmeasured_settings(config: dict) -> list[str]:
     differ from those of the measured level of the same name (the default study's, whose
     jobs the record holds): what the per-step cost of the record does not cover."""
     level = config["accuracy"]
-    measured = yaml.safe_load((ROOT / "config/config.yaml").read_text())["accuracy_levels"]
+    measured = load_study_config(ROOT / "config/config.yaml", ROOT)["accuracy_levels"]
     ours = {k: v for k, v in config["accuracy_levels"][level].items() if k != "fluid.dt"}
     theirs = {k: v for k, v in measured.get(level, {}).items() if k != "fluid.dt"}
     default = "the scene default"
@@ -255,7 +255,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.nodes < 1 or args.cores < 1:
         ap.error("--nodes and --cores: at least 1")
-    config = yaml.safe_load(args.configfile.read_text())
+    try:
+        config = load_study_config(args.configfile, ROOT)
+    except (OSError, ValueError) as exc:
+        ap.error(f"--configfile: {exc}")
     if not args.resources.is_file():
         ap.error(f"--resources: {args.resources}: no such file")
     if args.job_start != "dag":

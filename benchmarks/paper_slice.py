@@ -36,6 +36,8 @@ from pathlib import Path
 import yaml
 from rows import commit
 
+from peh_scene.study_config import load_study_config
+
 ROOT = Path(__file__).resolve().parents[1]
 START = ROOT / "tests/cluster/start_slurm.sh"
 PARTITION = "pehslice"
@@ -47,7 +49,7 @@ STATUS_POLL_S = 40
 
 def slice_config(condition: str, coverages: list[float], x_mid: list[float]) -> dict:
     """The paper study's config, cut to one condition and the given ranges."""
-    config = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    config = load_study_config(ROOT / "config/paper.yaml", ROOT)  # the slice is standalone
     if condition not in config["conditions"]:
         raise SystemExit(
             f"--condition {condition}: not a condition of config/paper.yaml "

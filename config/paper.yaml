@@ -3,63 +3,13 @@
 # time on two cores: a cluster job (workflow/profiles/slurm; its cost:
 # benchmarks/estimate_cost.py --configfile config/paper.yaml).
 #
-# Everything but the coupling is the default study's (config/config.yaml, with the
-# reasons there): the same levels, steps, warm starts and mesh motion, so that its jobs
-# cost what the default study's measured jobs cost, and the accuracy study's error bands
-# hold for it. tests/test_workflow.py checks that the two stay equal.
-results: results
+# Everything but the coupling is the default study's, which it extends (the same
+# levels, steps, warm starts and mesh motion, with the reasons there): so its jobs cost
+# what the default study's measured jobs cost, and the accuracy study's error bands hold
+# for it.
+extends: config/config.yaml
 name: paper
-scene: config/scenes/paper_flag.yaml
 set:
   circuit.coupling: two_way
-  circuit.resistance: 5.0e4
-  fluid.mesh_motion: rbf
-  loads.pulse.force: 40.0
-  time.end: 10.0
-  time.span: 0.8
-accuracy: coarse
-accuracy_levels:
-  # coarse: outer loop to 1e-4 and pcorr to 1e-2: the same limit cycle as 1e-6 / 1e-5
-  # (0.03 %), 13-25 % less fluid CPU (levers.json). Pressure solves at the base scene's
-  # 1e-7: looser ones let 15.6 m/s end 15 steps unconverged (study_flag_pressure_lever.*)
-  coarse: {fluid.mesh: coarse, fluid.dt: 4.0e-4, coupling.tolerance: 1.0e-4,
-           fluid.outer_tolerance: 1.0e-4, fluid.mesh_flux_tolerance: 1.0e-2}
-  medium: {fluid.mesh: medium, fluid.dt: 2.0e-4, coupling.tolerance: 1.0e-4}
-  fine: {fluid.mesh: fine, fluid.dt: 1.0e-4, coupling.tolerance: 5.0e-5}
-conditions:
-  # the slow branch grows slowly from rest: 1.6 s span
-  v10p3_r17p5: {fluid.inlet_velocity: 10.3, fluid.density: 17.5, time.span: 1.6}
-  v11p5_r18p3: {fluid.inlet_velocity: 11.5, fluid.density: 18.3, time.span: 1.6}
-  v12p1_r18p7: {fluid.inlet_velocity: 12.1, fluid.density: 18.7, time.span: 1.6}
-  v15p0_r20p0: {fluid.inlet_velocity: 15.0, fluid.density: 20.0}
-  v10p8_r21p2: {fluid.inlet_velocity: 10.8, fluid.density: 21.2, time.span: 1.6}
-  v11p0_r19p5: {fluid.inlet_velocity: 11.0, fluid.density: 19.5, time.span: 1.6}
-  v12p8_r17p2: {fluid.inlet_velocity: 12.8, fluid.density: 17.2, time.span: 1.6}
-  v13p4_r20p6: {fluid.inlet_velocity: 13.4, fluid.density: 20.6, time.span: 1.6}
-  v14p2_r18p0: {fluid.inlet_velocity: 14.2, fluid.density: 18.0, time.span: 1.6}
-  v15p6_r21p5: {fluid.inlet_velocity: 15.6, fluid.density: 21.5}
-  v16p3_r19p0: {fluid.inlet_velocity: 16.3, fluid.density: 19.0}
-  v16p8_r17p8: {fluid.inlet_velocity: 16.8, fluid.density: 17.8}
-time_step_scale:
-  # the slow branch (13-17 Hz) at 6.25e-4 s on the coarse level: about the fast branch's
-  # 100 steps a period, 36-39 % less fluid CPU, peaks within 0.7 % (levers_slow_dt_*.json)
-  v10p3_r17p5: 1.5625
-  v11p5_r18p3: 1.5625
-  v12p1_r18p7: 1.5625
-  v10p8_r21p2: 1.5625
-  v11p0_r19p5: 1.5625
-  v12p8_r17p2: 1.5625
-  v13p4_r20p6: 1.5625
-  v14p2_r18p0: 1.5625
-warm_start_from:
-  # only close neighbours on the same flutter branch (2-5 % apart in dynamic pressure):
-  # within 1.3 % of the runs from rest in half the steps (levers.json); a fifth apart the
-  # flag beats for 0.3 s while it changes branch
-  v15p6_r21p5: v16p8_r17p8
-  v15p0_r20p0: v16p3_r19p0
-  v11p0_r19p5: v11p5_r18p3
-  v10p8_r21p2: v11p5_r18p3
-  v12p8_r17p2: v12p1_r18p7
-  v13p4_r20p6: v14p2_r18p0
-studies: [tip, length]
-warm_periods: 12
+# every range is a coupled run already: no separate confirmation
+confirm: []

@@ -61,13 +61,15 @@ def test_the_paper_study_is_the_default_study_with_every_range_two_way():
     """Its levels, steps, warm starts and scene settings are the default study's: so its
     jobs cost what the default study's measured jobs cost (benchmarks/estimate_cost.py),
     and the accuracy study's error bands hold for it."""
-    default = yaml.safe_load((ROOT / "config/config.yaml").read_text())
-    paper = yaml.safe_load((ROOT / "config/paper.yaml").read_text())
+    from peh_scene.study_config import load_study_config
+
+    default = load_study_config(ROOT / "config/config.yaml", ROOT)
+    paper = load_study_config(ROOT / "config/paper.yaml", ROOT)
+    assert "extends" not in paper and paper["conditions"] == default["conditions"]
     assert paper["set"].pop("circuit.coupling") == "two_way"
     assert default["set"].pop("circuit.coupling") == "one_way"
-    for key in ("name", "confirm"):
-        default.pop(key, None)
-        paper.pop(key, None)
+    assert paper.pop("confirm") == [] and default.pop("confirm")
+    assert (paper.pop("name"), default.pop("name")) == ("paper", "flag")
     assert paper == default
 
 

@@ -6,6 +6,13 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
+from peh_scene.study_config import extend_config
+
+# a study that extends another (config/paper.yaml): the other's keys under its own; in
+# place, so that every reader of the config sees the whole
+_whole = extend_config(config, workflow.basedir)
+config.clear()
+config.update(_whole)
 validate(config, Path(workflow.basedir) / "workflow/schemas/config.schema.yaml")
 
 from acc.rank import centre_name, coverage_name  # noqa: E402 (the names acc gives ranges)
