@@ -41,6 +41,9 @@ __all__ = [
 LEVELS = ("coarse", "medium", "fine", "finer", "finest")
 RATIO = math.sqrt(2.0)
 QUANTITIES = ("frequency_hz", "tip_amplitude_m", "voltage_peak_V", "tip_acc_V", "length_acc_V")
+#: the voltages the level rule judges, and the studies whose ACC ranges it compares
+RULE_VOLTAGES = ("voltage_peak_V", "tip_acc_V", "length_acc_V")
+RULE_STUDIES = ("tip", "length")
 LABELS = {
     "frequency_hz": "frequency",
     "tip_amplitude_m": "tip amplitude",
@@ -151,7 +154,7 @@ def with_errors(rows: list[dict]) -> tuple[list[dict], dict]:
             for q in QUANTITIES:
                 if r.get(q) is not None and finest.get(q):
                     r[f"{q}_vs_finest_percent"] = 100.0 * (r[q] / finest[q] - 1.0)
-        for study in ("tip", "length"):
+        for study in RULE_STUDIES:
             if finest is not None and f"{study}_acc_x1_m" in r and f"{study}_acc_x1_m" in finest:
                 shift = max(abs(r[f"{study}_acc_x1_m"] - finest[f"{study}_acc_x1_m"]),
                             abs(r[f"{study}_acc_x2_m"] - finest[f"{study}_acc_x2_m"]))  # fmt: skip
@@ -208,9 +211,6 @@ def merged(runs: list[dict], earlier: list[dict], key: str = "condition") -> lis
     return sorted([*runs, *kept], key=lambda r: str(r[key]))
 
 
-#: the voltages the level rule judges, and the ACC ranges' studies
-RULE_VOLTAGES = ("voltage_peak_V", "tip_acc_V", "length_acc_V")
-RULE_STUDIES = ("tip", "length")
 
 
 def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
