@@ -211,8 +211,6 @@ def merged(runs: list[dict], earlier: list[dict], key: str = "condition") -> lis
     return sorted([*runs, *kept], key=lambda r: str(r[key]))
 
 
-
-
 def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
     """The default level by the accuracy study's rule: the cheapest mesh level whose ACC
     ranges equal the finest level's within ``range_mm`` in every study and branch, and
