@@ -308,8 +308,9 @@ def two_level_estimates(rows, refs, band, levels=("coarse", "medium"), quantitie
             ref = refs.get(f"{branch}:{q}")
             if a is None or b is None or ref is None:
                 continue
-            at = {p: b + (b - a) / (RATIO**p - 1.0) for p in (p_lo, 0.5 * (p_lo + p_hi), p_hi)}
-            lo, mid, hi = sorted(at.values())[0], at[0.5 * (p_lo + p_hi)], sorted(at.values())[-1]
+            # monotone in the order: the band's ends give its extremes
+            lo, hi = sorted(b + (b - a) / (RATIO**p - 1.0) for p in (p_lo, p_hi))
+            mid = b + (b - a) / (RATIO ** (0.5 * (p_lo + p_hi)) - 1.0)
             out.append({
                 "branch": branch, "quantity": q, "levels": list(levels), "estimate": mid,
                 "band": [lo, hi], "band_percent": 100.0 * max(mid - lo, hi - mid) / mid,

@@ -22,8 +22,16 @@ from .segments import _gap_stations, best_segments, pair_power_matrix, tail_matr
 from .series_proof import prove_series
 from .wiring import WIRINGS, design_power
 
-__all__ = ["MIN_GAP", "power_criterion", "condition_designs", "pick_design"]
+__all__ = [
+    "MIN_GAP",
+    "PROVE",
+    "power_criterion",
+    "condition_designs",
+    "pick_design",
+    "prove_design",
+]
 
+#: the proof of each single-load wiring's optimum
 PROVE = {"parallel": prove_parallel, "series": prove_series}
 
 #: m, the least distance between neighbouring segments of a segmented design
@@ -68,14 +76,20 @@ def _single_row(kind, x, i, j, R, P, P_opt, **extra):
             "of_power_optimum_percent": 100.0 * P / P_opt, **extra}  # fmt: skip
 
 
+def prove_design(spec, x, c, theta, N, gap, wiring, x1, x2, polarity, rtol, log=None):
+    """Prove the optimum of ``wiring`` and at most ``N`` segments, starting from the design
+    ``[x1[n], x2[n]]`` with ``polarity`` (m, on the stations ``x``):
+    :class:`acc.wired_proof.WiredProof`."""
+    at = [int(np.argmin(np.abs(x - v))) for v in [*x1, *x2]]
+    start = tuple(zip(at[: len(x1)], at[len(x1) :], polarity, strict=True))
+    return PROVE[wiring](spec, x, c, theta, N, gap, start=[start], rtol=rtol, log=log)
+
+
 def _proven(spec, x, c, theta, N, gap, d, rtol):
     """The wired design ``d`` (:class:`acc.segments.SegmentedDesign`) replaced by its
     wiring's proven optimum when better, with the proven bound: ``(ends, polarity, R,
     power, bound, seconds)``."""
-    at = [int(np.argmin(np.abs(x - v))) for v in d.x1 + d.x2]
-    m = d.segments
-    start = tuple(zip(at[:m], at[m:], d.polarity, strict=True))
-    proof = PROVE[d.wiring](spec, x, c, theta, N, gap, start=[start], rtol=rtol)
+    proof = prove_design(spec, x, c, theta, N, gap, d.wiring, d.x1, d.x2, d.polarity, rtol)
     bound = min(proof.upper_bound_W, d.upper_bound_W)
     if proof.power_W > d.power_W:
         ends = [(x[i], x[j]) for i, j, _ in proof.segments]
@@ -127,6 +141,7 @@ def condition_designs(
     iC, jC = power_criterion(x, _amplitudes(rec, spec.period))
     rows.append(_single_row("power criterion", x, iC, jC, Rm[iC, jC], P[iC, jC], P_opt))
     tail = tail_matrix(spec, x)  # one for every N and wiring
+    gap = _gap_stations(x, min_gap)
     for N in segments:
         for wiring, d in best_segments(
             spec, x, c, theta, int(N), min_gap=min_gap, pair_power=(P, Rm), tail=tail
@@ -138,7 +153,6 @@ def condition_designs(
                 "upper_bound_W": d.upper_bound_W,
             }  # fmt: skip
             if prove_rtol is not None and wiring in PROVE:
-                gap = _gap_stations(x, min_gap)
                 ends, polarity, R, power, bound, seconds = _proven(
                     spec, x, c, theta, int(N), gap, d, prove_rtol
                 )

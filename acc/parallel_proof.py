@@ -8,7 +8,7 @@ The search is :mod:`acc.wired_proof`'s; this module gives it the parallel object
   :func:`length_programme`), which gives ``H(z) = max_e (z . y_e)_+^2 / L`` exactly;
 - the residual part is bounded by ``max (sum_n |e_j - e_i|)^2 / L``, which separates over
   the segments (``S^2 / L = max_mu (2 mu S - mu^2 L)``, a grid of ``mu``,
-  :func:`acc.segments._dp`).
+  :func:`acc.segments._dp_values`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .periodic import LimitCycleSpectrum
-from .segments import _dp, _mu_grid_factor, separated
+from .segments import _dp_values, _mu_grid_factor, separated
 from .wired_proof import Search, WiredProof, difference_norms, pair_lengths, prove
 
 __all__ = ["ParallelSearch", "length_programme", "prove_parallel"]
@@ -81,8 +81,7 @@ def _residual_bound(e: np.ndarray, x: np.ndarray, N: int, gap: int, ratio: float
     best = 0.0
     for batch in np.array_split(mus, max(1, mus.size // 8)):
         G = separated(beta, L, valid, batch[:, None, None], "parallel")
-        for values, _ in _dp(G, N, gap):
-            best = max(best, float(values.max()))
+        best = max(best, float(_dp_values(G, N, gap).max()))
     return best / _mu_grid_factor(ratio)  # the grid point nearest a design's own mu
 
 
@@ -94,8 +93,8 @@ class ParallelSearch(Search):
     def vertex_values(self, y, V):
         return _vertex_values(y, V, self.h, self.N, self.gap)
 
-    def residual_bound(self, e):
-        return _residual_bound(e, self.x, self.N, self.gap)
+    def take_residual(self, e):
+        return 0.0 if e is None else _residual_bound(e, self.x, self.N, self.gap)
 
 
 def prove_parallel(

@@ -117,6 +117,24 @@ def _dp(G: np.ndarray, N: int, gap: int):
     return out
 
 
+def _dp_values(G: np.ndarray, N: int, gap: int) -> np.ndarray:
+    """:func:`_dp`'s best value over ``m = 1 .. N`` segments, per batch ``b``, without
+    tracing the segments: ``(B,)``."""
+    B, n, _ = G.shape
+    best = np.full(B, -np.inf)
+    F = None
+    for m in range(N):
+        if m == 0:
+            end = G.max(axis=1)
+        else:
+            before = np.full((B, n), -np.inf)
+            before[:, gap:] = F[:, : n - gap]
+            end = (before[:, :, None] + G).max(axis=1)
+        F = np.maximum.accumulate(end, axis=1)
+        np.maximum(best, F[:, -1], out=best)
+    return best
+
+
 def best_separate(P: np.ndarray, N: int, gap: int) -> tuple[float, list[tuple[int, int]]]:
     """The best sum of pair values ``P[i, j]`` over at most ``N`` ordered segments with
     ``i_{n+1} - j_n >= gap``: the value and the segments (exact, :func:`_dp`)."""

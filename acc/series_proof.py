@@ -23,8 +23,7 @@ bound is within ``eps`` of it, or below the value the search needs (``stop``).
 ``max_mu D(mu)`` is itself a design's value, so the bound is as tight as the brackets
 are narrow.
 
-The residual part is bounded the same way, with the norms ``|e_j - e_i|`` in place of
-``|g_j - g_i|`` (the triangle inequality).
+The residual part is folded into the same values (:class:`SeriesSearch`).
 """
 
 from __future__ import annotations
@@ -34,7 +33,7 @@ import math
 import numpy as np
 
 from .periodic import LimitCycleSpectrum
-from .segments import separated
+from .segments import _dp_values, separated
 from .wired_proof import Search, WiredProof, difference_norms, pair_lengths, prove
 
 __all__ = ["SeriesSearch", "prove_series", "bracket_bound", "series_bounds"]
@@ -43,24 +42,6 @@ _FIRST_RATIO = 1.8  # the first brackets' width; a bracket needs mu_b < 2 mu_a
 _SPLITS = 4  # brackets halved a vertex and round
 _ROUNDS = 40
 _CHUNK = 16  # pair matrices a dynamic programme takes at once
-
-
-def _pair_dp_values(G: np.ndarray, N: int, gap: int) -> np.ndarray:
-    """The best sum of ``G[b, i_n, j_n]`` over at most ``N`` ordered segments with
-    ``i_{n+1} - j_n >= gap``: ``(B,)``, values only (:func:`acc.segments._dp` traces)."""
-    B, n, _ = G.shape
-    best = np.full(B, -np.inf)
-    F = None
-    for m in range(N):
-        if m == 0:
-            end = G.max(axis=1)
-        else:
-            before = np.full((B, n), -np.inf)
-            before[:, gap:] = F[:, : n - gap]
-            end = (before[:, :, None] + G).max(axis=1)
-        F = np.maximum.accumulate(end, axis=1)
-        np.maximum(best, F[:, -1], out=best)
-    return best
 
 
 def bracket_bound(mu_a, mu_b, D_a, D_b):
@@ -114,7 +95,7 @@ def series_bounds(beta_of, count, slope, spread, x, N, gap, stop, eps, ceiling=N
             rows = np.array([v for v, _ in part])
             mu = np.array([m for _, m in part])[:, None, None]
             G = separated(beta_of(rows), L, valid, mu, "series")
-            for (v, m), d in zip(part, _pair_dp_values(G, N, gap), strict=True):
+            for (v, m), d in zip(part, _dp_values(G, N, gap), strict=True):
                 evaluated[v][m] = float(d)
         todo = []
         for v, seen in evaluated.items():
@@ -151,31 +132,26 @@ class SeriesSearch(Search):
     wiring = "series"
     folds_residual = True
 
+    _residual_norms = None  # |e_j - e_i| of the sphere being searched; None: no residual
+
     def vertex_values(self, y, V):
         g = V @ y.T  # (B, n): each direction's station values
-        beta2 = 0.0 if self.residual is None else self._residual_norms**2
-        if self.residual is None:
-            slope = np.abs(np.diff(g, axis=1)).max(axis=1) / self.h
-            spread = g.max(axis=1) - g.min(axis=1)
-        else:
-            n = g.shape[1]
-            k = np.arange(n - 1)
-            step = np.sqrt(np.diff(g, axis=1) ** 2 + beta2[k, k + 1])
-            slope = step.max(axis=1) / self.h
-            # every pair's value is at most the spread of g and the largest residual norm
-            spread = np.hypot(g.max(axis=1) - g.min(axis=1), np.sqrt(beta2.max()))
+        beta = 0.0 if self._residual_norms is None else self._residual_norms
+        step = np.hypot(np.diff(g, axis=1), np.diagonal(beta, 1) if np.ndim(beta) else 0.0)
+        slope = step.max(axis=1) / self.h
+        # every pair's value is at most the spread of g and the largest residual norm
+        spread = np.hypot(g.max(axis=1) - g.min(axis=1), np.max(beta))
 
         def pair_values(rows):
-            dg = g[rows][:, None, :] - g[rows][:, :, None]
-            return np.sqrt(dg * dg + beta2)
+            return np.hypot(g[rows][:, None, :] - g[rows][:, :, None], beta)
 
         return series_bounds(
             pair_values, len(V), slope, spread, self.x, self.N, self.gap,
             0.5 * self.ceiling, self.rtol / 8, self.ceiling,
         )  # fmt: skip
 
-    def residual_bound(self, e):
-        self._residual_norms = difference_norms(e)
+    def take_residual(self, e):
+        self._residual_norms = None if e is None else difference_norms(e)
         return 0.0  # folded into the vertex values
 
 

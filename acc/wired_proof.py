@@ -22,7 +22,7 @@ parts' (Pythagoras, for the one ``C`` of a design):
 
 - the residual part is bounded over all designs by the wiring's objective of the
   residual differences' norms (the triangle inequality), which a dynamic programme over
-  station pairs bounds (``residual_bound``);
+  station pairs bounds (``take_residual``); or it is folded into the vertex values;
 - the principal part is ``H = max over unit z of (z . D_y)^2 / C``. It is convex in
   ``z`` (a maximum of convex functions). Over a spherical simplex with vertices ``v`` and
   chords at most ``delta``, every direction is ``t / |t|`` with ``t`` in the flat
@@ -43,6 +43,7 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,25 +106,27 @@ def pair_lengths(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return L, L > 0
 
 
-class Search:
+class Search(ABC):
     """The state shared by the load intervals: the best design and the bound so far.
 
-    A wiring supplies two hooks: ``vertex_values`` (an upper bound on ``H`` at unit
-    directions, exact or nearly, and the scale ``mu`` of the design attaining it) and
-    ``residual_bound`` (added to every vertex's bound). A wiring may instead fold the
-    residual into its vertex values (``self.residual``, the stations' residual of the
-    sphere being searched, None while seeding) and bound it by 0 there."""
+    A wiring supplies the two abstract hooks below, and its name (``wiring``)."""
 
+    wiring: str
     #: the residual is folded into the vertex values, not added to them
     folds_residual = False
 
-    wiring = ""
+    @abstractmethod
+    def vertex_values(self, y: np.ndarray, V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """An upper bound on ``H`` at the unit directions ``V (B, r)`` of the principal
+        coordinates ``y (n, r)``, exact or nearly (``ceiling`` says how near it must
+        be), and the scale ``mu`` of the design that attains each."""
 
-    def vertex_values(self, y: np.ndarray, V: np.ndarray):
-        raise NotImplementedError
-
-    def residual_bound(self, e: np.ndarray) -> float:
-        raise NotImplementedError
+    @abstractmethod
+    def take_residual(self, e: np.ndarray | None) -> float:
+        """The stations' residual ``e (n, d)`` of the sphere about to be searched (None
+        while seeding: the principal part alone). Returns the bound on its part that
+        is added to every vertex; a wiring that folds it into ``vertex_values`` keeps
+        what it needs and returns 0."""
 
     def designs_of(self, g: np.ndarray, mu: float) -> list:
         """The designs that maximise the separated value of one direction's station
@@ -153,7 +156,6 @@ class Search:
         self.bound = -np.inf  # the largest bound of what was pruned
         self.vertices = 0
         self.extra = 0.0  # the residual's bound of the interval being searched
-        self.residual = None  # and its stations' residual vectors
         self._svd: dict = {}  # (lo, hi) -> weighted stations and their SVD (< 1 MB each)
         self.seen: set = set()
         for d in start:
@@ -191,7 +193,7 @@ class Search:
         _, (U, S, _) = self._components(lo, hi)
         r = min(r, S.size)
         y = U[:, :r] * S[:r]
-        self.residual = None  # seeds are the principal part's designs
+        self.take_residual(None)  # seeds are the principal part's designs
         H, mu = self.vertex_values(y, np.eye(r))
         self.vertices += r
         for q in range(r):
@@ -214,8 +216,7 @@ class Search:
         for r, cap in zip(range(modes[0], top + 1), node_caps, strict=False):
             r = min(r, S.size)
             y = U[:, :r] * S[:r]
-            self.residual = F - y @ Vt[:r]
-            extra = self.scale * self.residual_bound(self.residual)
+            extra = self.scale * self.take_residual(F - y @ Vt[:r])
             if extra > 3.0 * self.rtol * self.best and r < min(modes[1], S.size):
                 continue  # the residual alone would keep the bound above the tolerance
             proven, bound, nodes = self._sphere(y, extra, cap)

@@ -18,17 +18,12 @@ import json
 import time
 from pathlib import Path
 
-import numpy as np
 from rows import commit, write_rows
 
-from acc.designs import MIN_GAP, pick_design
-from acc.parallel_proof import prove_parallel
+from acc.designs import MIN_GAP, PROVE, pick_design, prove_design
 from acc.periodic import limit_cycle_spectrum
 from acc.record import load_record
 from acc.segments import _gap_stations
-from acc.series_proof import prove_series
-
-PROVE = {"parallel": prove_parallel, "series": prove_series}
 
 
 def prove_condition(cond: Path, N: int, rtol: float, wiring: str, log=None) -> dict | None:
@@ -38,13 +33,10 @@ def prove_condition(cond: Path, N: int, rtol: float, wiring: str, log=None) -> d
         return None
     rec = load_record(cond / "fsi" / "beam.npz", 0.0)
     spec = limit_cycle_spectrum(rec.t, rec.x, rec.Q)
-    at = [int(np.argmin(np.abs(rec.x - v))) for v in row["x1_m"] + row["x2_m"]]
-    m = len(row["x1_m"])
-    start = tuple(zip(at[:m], at[m:], row["polarity"], strict=True))
     t0 = time.perf_counter()
-    proof = PROVE[wiring](
-        spec, rec.x, rec.c, rec.theta, N, _gap_stations(rec.x, MIN_GAP), start=[start],
-        rtol=rtol, log=log,
+    proof = prove_design(
+        spec, rec.x, rec.c, rec.theta, N, _gap_stations(rec.x, MIN_GAP), wiring,
+        row["x1_m"], row["x2_m"], row["polarity"], rtol, log,
     )  # fmt: skip
     x = rec.x
     return {
