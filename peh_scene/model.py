@@ -281,10 +281,11 @@ class Coupling(Section):
     reuse: Annotated[int, Field(ge=0)] = Field(
         default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
     )
-    predictor: Literal["beam", "taylor"] = Field(
+    predictor: Literal["beam", "extrapolated", "taylor"] = Field(
         default="beam",
         description="first motion of a time step: the beam's step under the last step's "
-        "forces, or the Taylor extrapolation d + dt v + dt^2 a / 2 of its committed state",
+        "forces, or under the forces extrapolated linearly from the last two steps', or the "
+        "Taylor extrapolation d + dt v + dt^2 a / 2 of its committed state",
     )
     rotation: Literal["zone", "node"] = Field(
         default="zone",
