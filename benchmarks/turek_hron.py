@@ -61,6 +61,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "rho_inf": scene.time.rho_inf,
         "reuse": reuse,
         "rotation": scene.coupling.rotation,
+        "predictor": scene.coupling.predictor,
         "end_s": scene.time.end,
         # from the per-step table, so a resumed run counts all its steps (not start-up)
         "wall_s": float(sum(getattr(r, k) for r in rows for k in WALL_PARTS)),
@@ -110,6 +111,8 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
         )
         if row["wall_grading"] != 1.0:
             label += f", grading {row['wall_grading']:g}"
+        if row.get("predictor", "beam") != "beam":
+            label += f", {row['predictor']} predictor"
         ax.plot(t, 1e3 * uy, lw=0.8, label=label)
     for sign in (-1, 1):
         ax.axhline(1e3 * (ref["mean_m"] + sign * ref["amplitude_m"]), color="k", ls="--", lw=0.8)

@@ -263,8 +263,11 @@ class Newton(Section):
 class Coupling(Section):
     """Strong coupling of beam and fluid: one coupling iteration per PIMPLE outer corrector."""
 
-    method: Literal["iqn_ils", "aitken", "constant"] = Field(
-        default="iqn_ils", description="acceleration (constant relaxation: tests only)"
+    method: Literal["iqn_ils", "iqn_imvj", "aitken", "constant"] = Field(
+        default="iqn_ils",
+        description="acceleration: IQN-ILS reusing past steps' secants, IQN-IMVJ keeping "
+        "the last step's inverse Jacobian (no reuse window), Aitken, or constant relaxation "
+        "(tests only)",
     )
     tolerance: PositiveFloat = Field(
         default=1e-4, description="relative interface residual ||x~ - x|| / ||x~|| that ends a step"
@@ -279,7 +282,8 @@ class Coupling(Section):
         "nearly still beam do not chase round-off",
     )
     reuse: Annotated[int, Field(ge=0)] = Field(
-        default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
+        default=8,
+        description="IQN-ILS: past time steps whose secant pairs are reused (IQN-IMVJ needs none)",
     )
     predictor: Literal["beam", "extrapolated", "taylor"] = Field(
         default="beam",

@@ -3,6 +3,7 @@
 from .acceleration import (
     ACCELERATORS,
     IQNILS,
+    IQNIMVJ,
     Accelerator,
     AcceleratorStats,
     Aitken,
@@ -12,6 +13,7 @@ from .acceleration import (
 __all__ = [
     "ACCELERATORS",
     "IQNILS",
+    "IQNIMVJ",
     "Accelerator",
     "AcceleratorStats",
     "Aitken",
