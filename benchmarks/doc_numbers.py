@@ -154,6 +154,27 @@ def step_end() -> str:
     ])  # fmt: skip
 
 
+def _stopped(cause: str) -> str:
+    """A stopped run's cause, short: without its step and time, up to its details."""
+    text = cause.split("): ", 1)[-1]
+    return text.split(" in ")[0].split(" (")[0]
+
+
+def coupling_levers() -> str:
+    """Coupling variants of FSI3 coarse against the scene's settings (coupling_levers.py)."""
+    head = ("lever", "steps counted to", "coupling iterations a step",
+            "the scene's settings over the same span", "outer correctors a step",
+            "stopped")  # fmt: skip
+    rows = []
+    for r in _load("turek_hron_fsi3_coupling_levers.json")["rows"]:
+        changed = json.loads(r["changed"])
+        lever = ", ".join(f"{k}: {v}" for k, v in changed.items()) or "the scene's settings"
+        rows.append((lever, f"{r['end_s']:.2f} s", f"{r['iterations_mean']:.2f}",
+                     f"{r['base_iterations_mean_same_span']:.2f}", f"{r['correctors_mean']:.2f}",
+                     _stopped(r["stopped"]) if r["stopped"] else ""))  # fmt: skip
+    return _md_table(head, rows)
+
+
 def accuracy_table() -> str:
     from accuracy import table  # the accuracy study's own table, from its record
 
@@ -583,6 +604,7 @@ def motion_study() -> str:
 
 
 BLOCKS = {
+    "coupling_levers": coupling_levers,
     "wired_proof": wired_proof,
     "accuracy_two_level": accuracy_two_level,
     "accuracy_rbf_table": accuracy_rbf_table,

@@ -263,11 +263,8 @@ class Newton(Section):
 class Coupling(Section):
     """Strong coupling of beam and fluid: one coupling iteration per PIMPLE outer corrector."""
 
-    method: Literal["iqn_ils", "iqn_imvj", "aitken", "constant"] = Field(
-        default="iqn_ils",
-        description="acceleration: IQN-ILS reusing past steps' secants, IQN-IMVJ keeping "
-        "the last step's inverse Jacobian (no reuse window), Aitken, or constant relaxation "
-        "(tests only)",
+    method: Literal["iqn_ils", "aitken", "constant"] = Field(
+        default="iqn_ils", description="acceleration (constant relaxation: tests only)"
     )
     tolerance: PositiveFloat = Field(
         default=1e-4, description="relative interface residual ||x~ - x|| / ||x~|| that ends a step"
@@ -282,14 +279,12 @@ class Coupling(Section):
         "nearly still beam do not chase round-off",
     )
     reuse: Annotated[int, Field(ge=0)] = Field(
-        default=8,
-        description="IQN-ILS: past time steps whose secant pairs are reused (IQN-IMVJ needs none)",
+        default=8, description="IQN-ILS: past time steps whose secant pairs are reused"
     )
-    predictor: Literal["beam", "extrapolated", "taylor"] = Field(
+    predictor: Literal["beam", "taylor"] = Field(
         default="beam",
         description="first motion of a time step: the beam's step under the last step's "
-        "forces, or under the forces extrapolated linearly from the last two steps', or the "
-        "Taylor extrapolation d + dt v + dt^2 a / 2 of its committed state",
+        "forces, or the Taylor extrapolation d + dt v + dt^2 a / 2 of its committed state",
     )
     rotation: Literal["zone", "node"] = Field(
         default="zone",

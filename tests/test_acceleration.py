@@ -17,7 +17,6 @@ import pytest
 
 from beam_solver.coupling import (
     IQNILS,
-    IQNIMVJ,
     Accelerator,
     Aitken,
     ConstantRelaxation,
@@ -168,82 +167,6 @@ def test_reuse_of_past_steps_lowers_iteration_count() -> None:
         mean[reuse] = float(np.mean(iterations[5:]))
     assert mean[0] > 15.0
     assert mean[8] < 0.3 * mean[0]
-
-
-@pytest.mark.parametrize("kind", ["contraction", "added_mass"])
-def test_imvj_learns_the_inverse_jacobian_of_a_linear_map(kind: str) -> None:
-    # Linear H = A x + b(t): every secant pair is exact, so the kept Jacobian stays exact
-    # on the span of the steps' columns and the rest of R^n fills in from step to step;
-    # once it spans R^n, x_1 = x~_0 - J r_0 is the fixed point: two evaluations a step.
-    n, steps = 12, 16
-    A, _ = linear_problem(kind, n, seed=5)
-    loads = drifting_loads(n, steps, seed=5)
-    counts = {}
-    for name, acc in (("imvj", IQNIMVJ(omega0=0.1, eps=1e-8, tol=1e-9)),
-                      ("ils", IQNILS(omega0=0.1, reuse=0, eps=1e-8, tol=1e-9))):  # fmt: skip
-        x = np.zeros(n)
-        counts[name] = []
-        for b in loads:
-            x, done, _ = run_step(acc, lambda x, b=b: A @ x + b, x)
-            assert done
-            counts[name].append(acc.stats.iterations)
-            np.testing.assert_allclose(x, np.linalg.solve(np.eye(n) - A, b), rtol=1e-7)
-    assert counts["imvj"][-4:] == [2] * 4, counts
-    assert min(counts["ils"][-4:]) > 2, counts
-    # J_prev = 0 in the first step: the same iterates as IQN-ILS without reuse
-    assert counts["imvj"][0] == counts["ils"][0]
-
-
-def _imvj_reference(H_steps: list[Map], x0: np.ndarray, omega0: float, tol: float) -> list:
-    """IQN-IMVJ written out densely: J_k = J + (W - J V) pinv(V), x_{k+1} = x~_k - J_k r_k."""
-    n = x0.size
-    J, x, iterates = np.zeros((n, n)), x0.copy(), []
-    for H in H_steps:
-        rs, xts = [], []
-        for k in range(60):
-            xt = H(x)
-            r = xt - x
-            rs.append(r), xts.append(xt)
-            if np.linalg.norm(r) <= tol * np.linalg.norm(xt):
-                break
-            if k == 0 and not J.any():
-                x = x + omega0 * r
-            else:
-                V = (
-                    np.column_stack([rs[i + 1] - rs[i] for i in range(k)])
-                    if k
-                    else np.zeros((n, 0))
-                )
-                W = (
-                    np.column_stack([xts[i + 1] - xts[i] for i in range(k)])
-                    if k
-                    else np.zeros((n, 0))
-                )
-                Jk = J + (W - J @ V) @ np.linalg.pinv(V) if k else J
-                x = xt - Jk @ r
-            iterates.append(x.copy())
-        V = np.column_stack([rs[i + 1] - rs[i] for i in range(len(rs) - 1)])
-        W = np.column_stack([xts[i + 1] - xts[i] for i in range(len(rs) - 1)])
-        J = J + (W - J @ V) @ np.linalg.pinv(V)
-    return iterates
-
-
-def test_imvj_matches_its_dense_reference() -> None:
-    # n above every step's iterations, so that no column is filtered (pinv keeps them all);
-    # measured: the iterates agree to 7e-9 relative
-    n = 30
-    M = spd(n, 0.2, 3.0, np.random.default_rng(21))
-    H_steps = [nonlinear_map(M, b) for b in drifting_loads(n, 6, seed=21)]
-    expected = _imvj_reference(H_steps, np.zeros(n), 0.1, 1e-9)
-    acc = IQNIMVJ(omega0=0.1, eps=1e-10, tol=1e-9, atol=0.0)
-    x, got = np.zeros(n), []
-    for H in H_steps:
-        x, done, its = run_step(acc, H, x)
-        assert done
-        got += its[1:]
-    assert len(got) == len(expected)
-    for k, (a, e) in enumerate(zip(got, expected, strict=True)):
-        assert np.linalg.norm(a - e) <= 1e-6 * np.linalg.norm(e), f"iterate {k}"
 
 
 def test_reuse_window_and_unconverged_steps() -> None:
@@ -454,14 +377,12 @@ def test_nonlinear_problem_converges_to_1e_10(qr: str) -> None:
 def make(kind: str) -> Accelerator:
     if kind == "IQN-ILS":
         return IQNILS(omega0=0.1, reuse=2, tol=1e-9)
-    if kind == "IQN-IMVJ":
-        return IQNIMVJ(omega0=0.1, tol=1e-9)
     if kind == "Aitken":
         return Aitken(omega0=0.2, omega_max=1.0, tol=1e-9)
     return ConstantRelaxation(0.1, tol=1e-3)
 
 
-@pytest.mark.parametrize("kind", ["IQN-ILS", "IQN-IMVJ", "Aitken", "constant"])
+@pytest.mark.parametrize("kind", ["IQN-ILS", "Aitken", "constant"])
 @pytest.mark.parametrize("mid_step", [False, True])
 def test_restored_accelerator_continues_bit_identically(
     kind: str, mid_step: bool, tmp_path

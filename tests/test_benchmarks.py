@@ -199,3 +199,39 @@ def test_the_wired_proof_improves_on_a_studys_design_and_proves_its_own(tmp_path
     assert row["proof_power_W"] == pytest.approx(best, rel=2e-3)
     assert row["proof_bound_W"] >= best * (1 - 1e-12)
     assert row["proven"] is True and row["study_design_optimal"] is False
+
+
+def test_coupling_levers_compare_a_stopped_variant_over_the_base_runs_same_span(tmp_path):
+    import csv
+    import json
+
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from coupling_levers import lever_row, step_table
+
+    def records(n, iterations, converged=True):
+        return [{"step": k + 1, "time": 1e-3 * (k + 1), "dt": 1e-3, "iterations": iterations(k),
+                 "correctors": iterations(k) + 3, "residual": 1e-5, "converged": converged,
+                 "seconds_fluid": 0.1, "seconds_beam": 0.01, "seconds_exchange": 0.0,
+                 "seconds_accelerator": 0.0} for k in range(n)]  # fmt: skip
+
+    base, variant = tmp_path / "base", tmp_path / "variant"
+    for run, tol, end in ((base, 1e-4, 3.0), (variant, 1e-3, 1.0)):
+        run.mkdir()
+        scene = {"coupling": {"tolerance": tol, "reuse": 8}, "time": {"end": end}}
+        (run / "scene.json").write_text(json.dumps(scene))
+    with open(base / "coupling.csv", "w", newline="") as f:  # the base rises: 2 then 6
+        w = csv.DictWriter(f, fieldnames=list(records(1, int)[0]))
+        w.writeheader()
+        w.writerows(records(20, lambda k: 2 if k < 10 else 6))
+    (variant / "checkpoints").mkdir()
+    np.savez(variant / "checkpoints/0.005.npz", records=json.dumps(records(5, lambda k: 9)))
+    np.savez(variant / "checkpoints/0.01.npz", records=json.dumps(records(10, lambda k: 3)))
+    (variant / "stopped.json").write_text(json.dumps({"cause": "SIGFPE"}))
+    row = lever_row(variant, base, step_table(base))
+    assert json.loads(row["changed"]) == {"coupling.tolerance": 1e-3}  # time.end left out
+    assert row["steps"] == 10 and row["end_s"] == pytest.approx(0.01)  # the last checkpoint
+    assert row["iterations_mean"] == 3.0 and row["correctors_mean"] == 6.0
+    assert row["base_iterations_mean_same_span"] == 2.0  # not the base's whole-run 4.0
+    assert row["stopped"] == "SIGFPE"

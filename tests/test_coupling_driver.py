@@ -14,7 +14,6 @@ from beam_solver.coupling import (
 )
 from beam_solver.coupling.stand_in import AddedMassFluid
 from beam_solver.loads import SceneLoads
-from openfoam_cases.run import Exchange
 
 RATIO = 5.0  # added mass / beam mass, as for the paper's flag (rho_f L / rhoA)
 
@@ -105,58 +104,6 @@ def test_predictors_start_the_step_differently_and_end_alike(scene):
     assert taylor.summary()["unconverged_steps"] == 0
     first = [r.iterations for r in beam.records], [r.iterations for r in taylor.records]
     assert first[0] != first[1]  # a different first iterate
-
-
-class RampFluid:
-    """A fluid whose transverse force on every point rises linearly in time, whatever the
-    motion, with pimpleFoam's hand-over times: the first hand-over of a step carries the
-    forces of the step before, the next ones the new step's; a step ends once the motion
-    it is given is held."""
-
-    def __init__(self, normal, n, dt, steps, rate):
-        self.normal, self.n, self.dt, self.steps, self.rate = normal, n, dt, steps, rate
-        self.index, self.last, self.given = 0, None, None
-
-    def _forces(self, t):
-        return np.outer(np.full(self.n, self.rate * t), self.normal)
-
-    def wait_forces(self):
-        zero = np.zeros(self.n)
-        held = self.last is not None and np.array_equal(self.given, self.last)
-        if self.index == 0 or held:
-            self.index += 1
-            self.last = None
-            if self.index > self.steps:
-                return None
-            t_done = (self.index - 1) * self.dt
-            return Exchange(self.index * self.dt, self.index, 0, True, self._forces(t_done), zero)
-        self.last = self.given
-        t = self.index * self.dt
-        return Exchange(t, self.index, 1, False, self._forces(t), zero)
-
-    def send_motion(self, points, angles):
-        self.given = np.array(points)
-
-
-def test_the_extrapolated_predictor_is_exact_for_a_load_linear_in_time(scene):
-    """Forces that rise linearly in time: extrapolating the last two steps' loads gives the
-    new step's load exactly, so every step after the first converges on its first
-    iteration; the last step's forces alone (the 'beam' predictor) lag by one step."""
-    model = BeamModel(scene(beam={"elements": 10}))
-    iface = InterfaceMap(model, model.s_nodes)
-    counts = {}
-    for predictor in ("beam", "extrapolated"):
-        beam = DynamicBeam(model, 0.8, 1e-12, 30)
-        zero = np.zeros(model.n_dofs)
-        beam.start(0.0, zero, zero, zero)
-        fluid = RampFluid(model.normal, iface.n, 1e-3, 20, rate=2e-3)
-        drv = CouplingDriver(beam, fluid, iface, IQNILS(omega0=0.5, reuse=0, tol=1e-8),
-                             predictor=predictor)  # fmt: skip
-        drv.run()
-        counts[predictor] = [r.iterations for r in drv.records]
-    assert len(counts["extrapolated"]) == 20
-    assert counts["extrapolated"][2:] == [1] * 18, counts
-    assert min(counts["beam"][2:]) >= 2, counts
 
 
 def test_predictor_is_checked(scene):

@@ -3,7 +3,6 @@
 from .acceleration import (
     ACCELERATORS,
     IQNILS,
-    IQNIMVJ,
     Accelerator,
     AcceleratorStats,
     Aitken,
@@ -13,7 +12,6 @@ from .acceleration import (
 __all__ = [
     "ACCELERATORS",
     "IQNILS",
-    "IQNIMVJ",
     "Accelerator",
     "AcceleratorStats",
     "Aitken",

@@ -13,9 +13,6 @@ and an accelerator proposes x_{k+1}. Methods:
 - :class:`Aitken`              dynamic relaxation, Irons-Tuck form.
 - :class:`IQNILS`              interface quasi-Newton with an inverse Jacobian from
   least squares (Degroote et al. 2009), reusing past time steps, QR filtered.
-- :class:`IQNIMVJ`             the same least squares on this step's columns only,
-  on top of the last converged step's inverse Jacobian, kept as a matrix
-  (multi-vector Jacobian; Bogaers et al. 2014, Lindner et al. 2015).
 
 Use from a coupling driver (one time step)::
 
@@ -42,7 +39,6 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import ArrayLike
 
 from .secant_columns import FilterName, QRMode, SecantColumns
@@ -53,7 +49,6 @@ __all__ = [
     "ConstantRelaxation",
     "Aitken",
     "IQNILS",
-    "IQNIMVJ",
     "ACCELERATORS",
 ]
 
@@ -630,89 +625,6 @@ class IQNILS(Accelerator):
         self._x_tilde_ref = state["x_tilde_ref"].astype(float) if "x_tilde_ref" in state else None
 
 
-class IQNIMVJ(IQNILS):
-    """Interface quasi-Newton with a multi-vector inverse Jacobian (IQN-IMVJ).
-
-    Bogaers, Kok, Reddy, Franz (2014), Comput. Methods Appl. Mech. Engrg. 269, 83-97;
-    Lindner, Mehl, Uekermann (2015). The inverse Jacobian J of x~ against the residual is
-    kept as a dense (n, n) matrix from step to step: with V, W of this step only (QR
-    filtered as in :class:`IQNILS`),
-
-        J_k     = J_prev + (W - J_prev V) V^+,
-        x_{k+1} = x_tilde_k - J_k r_k = x_tilde_k + W c - J_prev (r_k + V c),
-                  c = argmin ||V c + r_k||_2,
-
-    and a converged step hands J_k on as the next step's J_prev. So the first iteration
-    of a step is already a quasi-Newton one (x_tilde - J_prev r), and past steps need no
-    reuse window: their information is in J. J_prev = 0 reduces it to IQN-ILS without
-    reuse. Dense J is fine for the interfaces here (3 unknowns a lumped point).
-
-    Parameters
-    ----------
-    omega0, filter, eps, min_columns, qr, tol, atol
-        As for :class:`IQNILS` (omega0 relaxes only the very first iteration, before any
-        Jacobian exists).
-    """
-
-    kind = "IQN-IMVJ"
-
-    def __init__(
-        self,
-        omega0: float = 0.1,
-        filter: FilterName = "QR2",
-        eps: float = 1.0e-2,
-        min_columns: int = 1,
-        qr: QRMode = "update",
-        *,
-        tol: float = 1.0e-5,
-        atol: float = 1.0e-12,
-    ) -> None:
-        super().__init__(omega0, 0, filter, eps, min_columns, qr, tol=tol, atol=atol)
-        self._jacobian: np.ndarray | None = None  # J_prev, (n, n); None before a converged step
-
-    @property
-    def settings(self) -> dict[str, float | int | str]:
-        s = super().settings
-        del s["reuse"]
-        return s
-
-    def _propose(self, x: np.ndarray, x_tilde: np.ndarray, r: np.ndarray) -> np.ndarray:
-        columns = self._columns
-        assert columns is not None
-        self._columns_filtered += columns.apply_filter()
-        J = self._jacobian
-        self._columns_used, self._omega = columns.m, None
-        if columns.m < self.min_columns:
-            if J is None:
-                self._columns_used, self._omega = 0, self.omega0
-                return x + self.omega0 * r
-            return x_tilde - J @ r
-        c = columns.solve(r)
-        step = columns.W @ c
-        if J is not None:
-            step -= J @ (r + columns.V @ c)
-        return x_tilde + step
-
-    def _end_step(self, converged: bool) -> None:
-        columns = self._columns
-        if columns is not None and converged and columns.m > 0:
-            columns.apply_filter()
-            v_pinv = sla.solve_triangular(columns.R, columns.Q.T, check_finite=False)
-            J = np.zeros((columns.n, columns.n)) if self._jacobian is None else self._jacobian
-            self._jacobian = J + (columns.W - J @ columns.V) @ v_pinv
-        super()._end_step(converged)  # drops this step's columns: reuse 0
-
-    def _state(self) -> dict[str, Any]:
-        s = super()._state()
-        if self._jacobian is not None:
-            s["jacobian"] = self._jacobian
-        return s
-
-    def _restore(self, state: dict[str, np.ndarray]) -> None:
-        super()._restore(state)
-        self._jacobian = state["jacobian"].astype(float) if "jacobian" in state else None
-
-
 ACCELERATORS: dict[str, type[Accelerator]] = {
-    cls.kind: cls for cls in (ConstantRelaxation, Aitken, IQNILS, IQNIMVJ)
+    cls.kind: cls for cls in (ConstantRelaxation, Aitken, IQNILS)
 }

@@ -99,9 +99,6 @@ class _Step:
     exchange_start: float = 0.0
 
 
-#: first motions of a time step (CouplingDriver's predictor)
-PREDICTORS = ("beam", "extrapolated", "taylor")
-
 #: unconverged steps warned about one by one; the rest are summed up (count, worst)
 _WARN_FIRST = 3
 
@@ -119,9 +116,7 @@ class CouplingDriver:
     on_max_iterations : "error" or "warn" when a step ends unconverged
     on_commit : callable(state) after each committed step (recording, checkpoints)
     predictor : first motion of a step: "beam" solves the step under the last step's
-        forces; "extrapolated" under the forces extrapolated linearly in time from the
-        last two steps' (the last step's alone at the start); "taylor" extrapolates the
-        committed state, d + dt v + dt^2 a / 2
+        forces; "taylor" extrapolates the committed state, d + dt v + dt^2 a / 2
     """
 
     def __init__(
@@ -135,10 +130,9 @@ class CouplingDriver:
         on_commit=None,
         predictor: str = "beam",
     ):
-        if predictor not in PREDICTORS:
-            raise ValueError(f"predictor: expected one of {PREDICTORS}, got {predictor!r}")
+        if predictor not in ("beam", "taylor"):
+            raise ValueError(f"predictor: expected 'beam' or 'taylor', got {predictor!r}")
         self.predictor = predictor
-        self._last_load: tuple[float, np.ndarray] | None = None  # (t, final load) of the last step
         self.beam = beam
         self.fluid = fluid
         self.interface = interface
@@ -205,21 +199,9 @@ class CouplingDriver:
         self.accelerator.start_step()
         if self.predictor == "taylor":
             d = committed.d + dt * committed.v + 0.5 * dt**2 * committed.a
-        elif self.predictor == "extrapolated":
-            d = self._solve(self._extrapolated(load, committed.t, t_new)).d
         else:  # this step under the last step's forces
             d = self._solve(load).d
-        self._last_load = (committed.t, load)
         self._send(self.interface.vector(d))
-
-    def _extrapolated(self, load: np.ndarray, t_now: float, t_new: float) -> np.ndarray:
-        """The fluid load at t_new, linear in time through the last two steps' final loads."""
-        if self._last_load is None:
-            return load
-        t_old, old = self._last_load
-        if not t_now > t_old:
-            return load
-        return load + (t_new - t_now) / (t_now - t_old) * (load - old)
 
     def _iterate(self, load: np.ndarray) -> None:
         st = self._step

@@ -30,7 +30,7 @@ from ..loads import SceneLoads
 from ..model import BeamModel
 from ..output import write_json, write_npz, write_text
 from ..record import Recorder
-from .acceleration import IQNILS, IQNIMVJ, Accelerator, Aitken, ConstantRelaxation
+from .acceleration import IQNILS, Accelerator, Aitken, ConstantRelaxation
 from .driver import CouplingDriver, CouplingError
 from .history import UNSETTLED, write_unsettled
 from .interface import InterfaceMap
@@ -50,8 +50,6 @@ def accelerator_for(scene: Scene, n_points: int) -> Accelerator:
     tol = {"tol": c.tolerance, "atol": c.tolerance * ref * np.sqrt(3 * n_points)}
     if c.method == "iqn_ils":
         return IQNILS(omega0=c.omega, reuse=c.reuse, filter=c.filter, eps=c.filter_eps, **tol)
-    if c.method == "iqn_imvj":
-        return IQNIMVJ(omega0=c.omega, filter=c.filter, eps=c.filter_eps, **tol)
     if c.method == "aitken":
         return Aitken(omega0=c.omega, **tol)
     return ConstantRelaxation(c.omega, **tol)
