@@ -96,9 +96,10 @@ rule designs:
     output:
         designs=f"{COND_DIR}/designs.json",
     params:
-        # the proofs of the wired designs' optimality: minutes a condition (off by default)
-        prove=config.get("designs", {}).get("prove", False),
-        prove_rtol=config.get("designs", {}).get("prove_rtol", 2.0e-3),
+        # the proofs of the wired designs' optimality: minutes a condition (off by default;
+        # the schema's validation in common.smk fills both defaults)
+        prove=config["designs"]["prove"],
+        prove_rtol=config["designs"]["prove_rtol"],
     log:
         f"logs/{NAME}/{{condition}}/designs.log",
     conda:
