@@ -14,21 +14,22 @@ import numpy as np
 __all__ = ["as_positive", "as_rows", "as_stations", "as_times", "is_uniform"]
 
 
-def as_stations(x, name: str = "x") -> np.ndarray:
-    """Station coordinates as a float array: 1-D, finite, strictly increasing, >= 2 values."""
+def as_stations(x, name: str = "x", what: str = "stations") -> np.ndarray:
+    """Station coordinates (or sample times, ``what``) as a float array: 1-D, finite,
+    strictly increasing, >= 2 values."""
     arr = np.asarray(x, dtype=float)
     if arr.ndim != 1 or arr.size < 2:
         raise ValueError(
-            f"{name}: expected a 1-D array of at least 2 stations, got shape {arr.shape}"
+            f"{name}: expected a 1-D array of at least 2 {what}, got shape {arr.shape}"
         )
     if not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.isfinite(arr))[0])
-        raise ValueError(f"{name}: station {bad} is {arr[bad]}; stations must be finite")
+        raise ValueError(f"{name}: entry {bad} is {arr[bad]}; {what} must be finite")
     steps = np.diff(arr)
     if np.any(steps <= 0.0):
         bad = int(np.flatnonzero(steps <= 0.0)[0])
         raise ValueError(
-            f"{name}: stations must increase strictly, but {name}[{bad}]={arr[bad]!r} "
+            f"{name}: {what} must increase strictly, but {name}[{bad}]={arr[bad]!r} "
             f">= {name}[{bad + 1}]={arr[bad + 1]!r}"
         )
     return arr
@@ -36,7 +37,7 @@ def as_stations(x, name: str = "x") -> np.ndarray:
 
 def as_times(t, nt: int | None = None, name: str = "t") -> np.ndarray:
     """Sample times: 1-D, finite, strictly increasing, length ``nt`` when given."""
-    arr = as_stations(t, name=name)
+    arr = as_stations(t, name=name, what="sample times")
     if nt is not None and arr.size != nt:
         raise ValueError(
             f"{name}: has {arr.size} samples but the signal has {nt} time samples "

@@ -82,6 +82,10 @@ def classify_motion(t, y, *, rtol: float = 0.02, min_periods: int = 4) -> Outcom
     larger a growth, anything else irregular. A record that has died out to below a
     thousandth of its largest swing, with no whole period left, also counts as decaying.
     """
+    if np.size(t) < 2 and np.size(y) == np.size(t):
+        # a run that ended before its window opened (time.end before time.settle.after)
+        return Outcome(TOO_SHORT, None, None, None, None, 0,
+                       f"{np.size(t)} samples, too few to judge")  # fmt: skip
     t = as_times(t, np.size(y))
     y = np.asarray(y, dtype=float)
     try:

@@ -166,7 +166,7 @@ def test_voltage_sign_follows_theta():
         ({"C_p": -1.0}, "C_p: must be positive"),
         ({"R": 0.0}, r"R: must be positive \(inf: open circuit\)"),
         ({"R": [1.0, 2.0]}, "R: expected a scalar or 1 values"),
-        ({"t": np.array([0.0, 0.1, 0.1, 0.3])}, "t: stations must increase strictly"),
+        ({"t": np.array([0.0, 0.1, 0.1, 0.3])}, "t: sample times must increase strictly"),
         ({"t": np.linspace(0, 1, 5)}, "t: has 5 samples but the signal has 4"),
     ],
 )

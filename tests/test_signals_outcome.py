@@ -46,6 +46,13 @@ def test_too_few_periods_are_not_judged():
     assert classify_motion(t, np.sin(2 * np.pi * F * t) * (1 + t)).kind == "too short"
 
 
+def test_a_record_with_no_samples_in_its_window_is_too_short():
+    # a run whose time.end comes before time.settle.after: nothing to judge, no error
+    for n in (0, 1):
+        out = classify_motion(T[:n], np.zeros(n))
+        assert out.kind == "too short" and f"{n} samples" in out.reason
+
+
 def test_period_amplitudes_of_a_known_signal():
     start, length, amp = period_amplitudes(T, 0.2 * np.sin(2 * np.pi * F * T))
     np.testing.assert_allclose(length, 1 / F, rtol=1e-4)
