@@ -48,6 +48,11 @@ def _span(values, spec: str) -> str:
     )
 
 
+#: the commit of the latest fresh-clone run of the default study (study_record.py --out
+#: benchmarks/measured/study_flag_<commit>), on a machine shared with other runs
+RECHECKED = "259ab55"
+
+
 def study_summary() -> str:
     wall, rows = _load("study_flag_wall.json"), _load("study_flag.json")
     minutes, seconds = divmod(int(wall["wall_s"]), 60)
@@ -56,6 +61,7 @@ def study_summary() -> str:
     c = wall["confirm"]
     before = _load("study_flag_wall_d24c864.json")
     b_min, b_s = divmod(int(before["wall_s"]), 60)
+    again = _load(f"study_flag_{RECHECKED}_wall.json")  # the latest fresh-clone run
     return (
         f"Measured on commit {wall['commit']} in a fresh clone, nothing else running on the "
         f"2-core machine: **{minutes} min {seconds} s** (with the Laplacian motion, commit "
@@ -72,7 +78,8 @@ def study_summary() -> str:
         f"{max(r['max_non_orthogonality'] for r in rows):.1f} deg, "
         f"{sum(int(r['wrongly_oriented_faces']) for r in rows)} wrongly oriented faces. ACC "
         f"is the best range or within {wall['acc_within_best_percent']:g} % of it in all "
-        f"{wall['rankings']} rankings; at {c['condition']} two-way "
+        f"{wall['rankings']} rankings (within {again['acc_within_best_percent']:g} % in "
+        f"a fresh clone of {again['commit']}, on a shared machine); at {c['condition']} two-way "
         f"{c['tip']['two_way_V']:g} V against {c['tip']['one_way_V']:g} V one-way (tip "
         f"study), {c['length']['two_way_V']:g} against {c['length']['one_way_V']:g} V "
         "(length study)."
