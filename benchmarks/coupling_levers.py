@@ -22,6 +22,8 @@ import numpy as np
 from rows import commit, write_rows
 
 from beam_solver.coupling.driver import read_step_records
+from beam_solver.coupling.restart import checkpoint_files
+from beam_solver.coupling.run_fsi import STOPPED
 
 
 def step_table(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -30,10 +32,10 @@ def step_table(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
     if (run / "coupling.csv").exists():
         recs = [vars(r) for r in read_step_records(run / "coupling.csv")]
     else:
-        checkpoints = sorted((run / "checkpoints").glob("*.npz"), key=lambda p: float(p.stem))
+        checkpoints = checkpoint_files(run)
         if not checkpoints:
             raise SystemExit(f"{run}: neither coupling.csv nor a checkpoint; has it run?")
-        with np.load(checkpoints[-1], allow_pickle=False) as d:
+        with np.load(checkpoints[-1][1], allow_pickle=False) as d:
             recs = json.loads(str(d["records"]))
     cols = ("time", "iterations", "correctors", "converged")
     t, it, co, ok = (np.array([r[c] for r in recs]) for c in cols)
@@ -60,8 +62,8 @@ def lever_row(run: Path, base: Path, base_table) -> dict:
     t, it, co, ok = step_table(run)
     bt, bit, bco, _ = base_table
     same = bt <= t[-1] + 1e-12
-    stopped = run / "stopped.json"
-    row = {
+    stopped = run / STOPPED
+    return {
         "run": str(run),
         "changed": json.dumps(changed(base_scene, scene)),
         "end_s": float(t[-1]),
@@ -73,7 +75,6 @@ def lever_row(run: Path, base: Path, base_table) -> dict:
         "base_iterations_mean_same_span": float(bit[same].mean()),
         "base_correctors_mean_same_span": float(bco[same].mean()),
     }
-    return row
 
 
 def main(argv=None) -> int:
