@@ -160,6 +160,48 @@ def test_the_report_quotes_only_the_accuracy_record_its_config_names(tmp_path):
     assert said in quoted
 
 
+def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_voltage(tmp_path):
+    """Two conditions, one on each branch: each one-way voltage carries the error of the
+    accuracy study's level run nearest in frequency, for its own study; a condition
+    that does not flutter carries none."""
+    study = tmp_path / "results/flag"
+    head = ("condition,frequency_Hz,tip_amplitude_m,acc_x1_m,acc_x2_m,acc_peak_V,best_x1_m,"
+            "best_x2_m,best_peak_V,exact_x1_m,exact_x2_m,exact_peak_V,acc_over_best,"
+            "acc_optimal_R_Ohm,note\n")  # fmt: skip
+    (study).mkdir(parents=True)
+    (study / "summary_tip.csv").write_text(
+        head + "fast,24.0,0.08,0.53,0.70,91.7,0.53,0.70,91.7,0.53,0.70,91.7,1.0,2e5,\n"
+        "slow,14.0,0.11,0.49,0.70,70.6,0.49,0.70,70.6,0.49,0.70,70.6,1.0,2e5,\n"
+        "still,,0,,,0,,,0,,,0,,,no flutter (decay -4.54 1/s)\n"
+    )
+    for c in ("fast", "slow", "still"):
+        (study / c / "acc/tip").mkdir(parents=True)
+        (study / c / "acc/tip/choice_tip.json").write_text("{}")
+    record = tmp_path / "accuracy_runs.json"
+    record.write_text(json.dumps([
+        {"condition": "f_coarse", "branch": "f", "kind": "level", "level": "coarse",
+         "frequency_hz": 23.1, "tip_acc_V_error_percent": -2.7,
+         "length_acc_V_error_percent": -9.0, "voltage_peak_V_error_percent": -4.0},
+        {"condition": "s_coarse", "branch": "s", "kind": "level", "level": "coarse",
+         "frequency_hz": 14.8, "tip_acc_V_error_percent": -1.6,
+         "length_acc_V_error_percent": -9.0, "voltage_peak_V_error_percent": -4.0},
+        {"condition": "f_medium", "branch": "f", "kind": "level", "level": "medium",
+         "frequency_hz": 23.3, "tip_acc_V_error_percent": -0.5}]))  # fmt: skip
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "workflow/scripts/report_md.py"), "--results",
+         str(tmp_path / "results"), "--name", "flag", "--studies", "tip", "--conditions",
+         "fast", "slow", "still", "--kinds", "fsi", "fsi", "fsi", "--logs",
+         str(tmp_path / "logs"), "--level", "coarse", "--accuracy", str(record)],
+        capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    text = (tmp_path / "results/report.md").read_text()
+    rows = {ln.split(" | ")[0][2:]: ln for ln in text.splitlines() if ln.startswith("| ")}
+    assert rows["fast"].count("91.7 (-2.7 %)") == 3
+    assert rows["slow"].count("70.6 (-1.6 %)") == 3
+    assert "%" not in rows["still"]
+    assert "f_coarse at 23.1 Hz (-2.7 %)" in text and "s_coarse at 14.8 Hz (-1.6 %)" in text
+
+
 @pytest.mark.parametrize(
     "span, stopped, named",
     [(None, "time.end", "time.end = 10 s"), (1.6, "time.span", "time.span = 1.6 s")],

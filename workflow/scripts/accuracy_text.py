@@ -14,11 +14,22 @@ What each run is judged against: :mod:`acc.convergence`.
 
 from __future__ import annotations
 
+import math
 import re
 
 from acc.convergence import LEVELS, level_rule
 
-__all__ = ["NAME", "LABELS", "run_kind", "table", "breach_text", "level_rule_text"]
+__all__ = [
+    "NAME",
+    "LABELS",
+    "run_kind",
+    "table",
+    "breach_text",
+    "level_rule_text",
+    "level_voltage_errors",
+    "nearest_branch",
+    "with_error",
+]
 
 #: a run's name: its branch (one letter, the flow speed's) and the rest
 NAME = re.compile(r"^(?P<branch>[a-z])_(?P<rest>.+)$")
@@ -116,3 +127,41 @@ def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: fl
         for v in verdicts
     )
     return head + verdict + (f" ({per})." if per else ".")
+
+
+def level_voltage_errors(rows: list[dict], level: str) -> dict:
+    """Per branch, the accuracy study's run of ``level`` (from rest): its frequency and
+    the errors (%) of its one-way voltages against the branch's reference, by study
+    (``tip``, ``length``: the ACC range's voltage) and ``full`` (full coverage).
+
+    A branch whose level run has no error yet (it is its own reference) is left out."""
+    out = {}
+    for r in rows:
+        if r.get("kind") != "level" or r.get("level") != level or not r.get("frequency_hz"):
+            continue
+        errors = {"tip": r.get("tip_acc_V_error_percent"),
+                  "length": r.get("length_acc_V_error_percent"),
+                  "full": r.get("voltage_peak_V_error_percent")}  # fmt: skip
+        if any(e is not None for e in errors.values()):
+            out[r["branch"]] = {"run": r["condition"], "frequency_hz": r["frequency_hz"],
+                                **errors}  # fmt: skip
+    return out
+
+
+def nearest_branch(errors: dict, frequency_hz) -> dict | None:
+    """The branch of :func:`level_voltage_errors` nearest in flutter frequency (by ratio):
+    the branch a study's condition is on. None without a frequency (no flutter)."""
+    try:
+        f = float(frequency_hz)
+    except (TypeError, ValueError):
+        return None
+    if not errors or not f > 0:
+        return None
+    return min(errors.values(), key=lambda e: abs(math.log(f / e["frequency_hz"])))
+
+
+def with_error(text: str, error_percent) -> str:
+    """A table cell's value with its expected error beside it: ``91.7 (-2.7 %)``."""
+    if error_percent is None or text == "-":
+        return text
+    return f"{text} ({error_percent:+.1f} %)"

@@ -12,7 +12,12 @@ import argparse
 import json
 from pathlib import Path
 
-from accuracy_text import level_rule_text  # beside this script: its folder is on the path
+from accuracy_text import (  # beside this script: its folder is on the path
+    level_rule_text,
+    level_voltage_errors,
+    nearest_branch,
+    with_error,
+)
 
 from acc.designs import pick_design
 from peh_io import RunFolder, read_benchmark, read_csv, write_bytes, write_text
@@ -82,6 +87,26 @@ NO_ACCURACY_RECORD = (
     "(`accuracy_record:`, an `accuracy_runs.json` of `config/accuracy.yaml`'s study) "
     "to quote."
 )
+
+
+def expected_error_note(errors, study, level):
+    """The sentence under a summary table: where its one-way voltages' bracketed errors
+    come from, or why there are none."""
+    if not level:
+        return "The study names no accuracy level: its voltages' expected error is unknown."
+    have = {b: e for b, e in errors.items() if e.get(study) is not None}
+    if not have:
+        return (f"Expected error of these voltages at the `{level}` level: unknown (no "
+                "accuracy record of this study names it; see Accuracy).")  # fmt: skip
+    runs = ", ".join(f"{e['run']} at {e['frequency_hz']:.1f} Hz ({e[study]:+.1f} %)"
+                     for e in have.values())  # fmt: skip
+    return (
+        f"In brackets, each one-way voltage's expected error at the `{level}` level: "
+        "the accuracy study's error of its ACC-range voltage in this study, on the "
+        f"branch nearest the condition's frequency ({runs}); negative: the value is "
+        "low. The two-way voltages' own mesh error is not measured (they run on the "
+        "same mesh)."
+    )
 
 
 def accuracy_section(accuracy, record, results, level):
@@ -408,6 +433,7 @@ def main():
             L += ["(no summary: no condition finished; see the failures below)", ""]
         else:
             two = any(r.get("acc_two_way_V") for r in rows)
+            errors = level_voltage_errors(accuracy or [], args.level) if args.level else {}
             head = [
                 "condition",
                 "f (Hz)",
@@ -425,16 +451,18 @@ def main():
             for r in rows:
                 g = r.get
                 still = (g("note") or "").startswith("no flutter")
+                branch = None if still else nearest_branch(errors, g("frequency_Hz"))
+                err = branch.get(study) if branch else None
                 line = [
                     r["condition"],
                     fmt(g("frequency_Hz"), ".2f"),
                     fmt(g("tip_amplitude_m"), ".3f"),
                     g("note") if still else rng(g("acc_x1_m"), g("acc_x2_m")),
-                    fmt(g("acc_peak_V"), ".3g"),
+                    with_error(fmt(g("acc_peak_V"), ".3g"), err),
                     "-" if still else rng(g("best_x1_m"), g("best_x2_m")),
-                    fmt(g("best_peak_V"), ".3g"),
+                    with_error(fmt(g("best_peak_V"), ".3g"), err),
                     "-" if still else rng(g("exact_x1_m"), g("exact_x2_m")),
-                    fmt(g("exact_peak_V"), ".3g"),
+                    with_error(fmt(g("exact_peak_V"), ".3g"), err),
                     fmt(g("acc_over_best"), ".3f"),
                     fmt(g("acc_optimal_R_Ohm"), ".3g"),
                 ]
@@ -445,6 +473,7 @@ def main():
                     ]
                 body.append(line)
             L += table(head, body)
+            L += [expected_error_note(errors, study, args.level), ""]
         robust = study_dir / "robust.csv"
         if study == args.studies[0] and robust.exists():
             L += robust_section(read_csv(robust))
