@@ -55,6 +55,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "mesh": scene.fluid.mesh,
         "viscous_traction": scene.fluid.viscous_traction,
         "wall_grading": scene.fluid.wall_grading,
+        **_layer(scene.fluid),
         "ddt": scene.fluid.ddt,
         "cells": summary["cells"],
         "dt_s": scene.fluid.dt,
@@ -90,6 +91,18 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
     return out
 
 
+def _layer(fluid) -> dict:
+    """The run's near-wall layer in coarse-level lengths (None: wall_grading's cells)."""
+    layer = fluid.layer
+    return {
+        "layer_first_cell_m": None
+        if layer is None
+        else layer.first_cell_height(fluid.viscosity / fluid.density),
+        "layer_growth": None if layer is None else layer.growth,
+        "layer_end_cell_m": None if layer is None else layer.end_cell,
+    }
+
+
 def tip_history(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     """Time and u_y of the tip (m) from beam.npz (the beam lies along +x)."""
     with np.load(RunFolder(run_dir).beam) as d:
@@ -113,6 +126,8 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
         )
         if row["wall_grading"] != 1.0:
             label += f", grading {row['wall_grading']:g}"
+        if row.get("layer_first_cell_m") is not None:
+            label += f", layer {1e3 * row['layer_first_cell_m']:.3g} mm"
         if row.get("predictor", "beam") != "beam":
             label += f", {row['predictor']} predictor"
         ax.plot(t, 1e3 * uy, lw=0.8, label=label)

@@ -42,21 +42,27 @@ class ChannelDomain(_Section):
 
 #: the coarse level's first cell at the flag when neither first_cell nor stokes_fraction is
 #: given: about a sixth of the Stokes layer at the default study's 22-26 Hz
-#: (docs/results.md "The mesh family")
+#: (docs/results.md "The mesh family"). On turek_hron the same 2 mm: a sixth of FSI2's
+#: Stokes layer (12.8 mm at 1.93 Hz, nu 1e-3 m^2/s), a quarter of FSI3's (7.6 mm at 5.46 Hz)
+#: and of the boundary layer's scale D / sqrt(Re) = 7.1 mm at FSI3's Re 200
 DEFAULT_FIRST_CELL = 2.0e-3
 
 
 class NearWallLayer(_Section):
-    """The channel's cells at the flag: a layer on both faces, clustered at the ends.
+    """The cells at the flag: a layer on both faces, optionally clustered at the ends.
 
+    channel: the rows above and below the flag. turek_hron: the rows beside the flag (from
+    its faces to the box around the cylinder, and on into the wake, even at the outlet)
+    and, radially, the ring around the cylinder (openfoam_cases.geometry.turek_hron).
     Lengths are the coarse level's; each level divides them by its refinement and takes
     the growth's root, so every level cuts the coarse cells (Richardson's family).
     """
 
     first_cell: PositiveFloat | None = Field(
         default=None,
-        description="height of the cells on the flag's faces at the coarse level, m "
-        "(none and no stokes_fraction: 2 mm)",
+        description="height of the cells on the flag's faces (turek_hron: and on the "
+        "cylinder) at the coarse level, m (none and no stokes_fraction: 2 mm, on both "
+        "geometries)",
     )
     stokes_fraction: PositiveFloat | None = Field(
         default=None,
@@ -70,17 +76,25 @@ class NearWallLayer(_Section):
         default=1.15,
         description="height ratio of neighbouring cells in the layer (coarse level), until "
         "they reach the even size that fills the rest of the half-height (on a mesh too "
-        "coarse for that, the cells grow at the rate that fills it)",
+        "coarse for that, the cells grow at the rate that fills it). turek_hron: its "
+        "coarse level (6 cells over the 90 mm beside the flag, 8 from the cylinder to the "
+        "box) is too coarse for that at a first cell under about 10 mm (3-7 mm at the "
+        "cylinder), so there the coarse cells grow at the rate that fills the edge and "
+        "every level cuts those cells (spacing.level_layer)",
     )
     end_cell: PositiveFloat | None = Field(
         default=None,
-        description="length of the cells at the clamp and the tip at the coarse level, m, "
-        "growing by `growth` towards the middle; the columns up- and downstream start "
-        "from them (the near wake as fine as the tip). null (the default): even along the "
-        "beam. 8 mm raised the coarse voltages 3 % at 7 % more time a step, side by side "
-        "(2.06 coupling iterations a step against 2.01); 4 mm 5 % at 3.4 iterations, the "
-        "tip's Courant number (docs/results.md 'The mesh family'). Off by default until "
-        "the accuracy study says whether the family should have them",
+        description="length of the cells along the flag at its ends at the coarse level, m, "
+        "growing by `growth` away from them (null, the default: even along the flag). "
+        "channel: at the clamp and the tip, growing towards the middle; the columns up- "
+        "and downstream start from them (the near wake as fine as the tip). 8 mm raised "
+        "the coarse voltages 3 % at 7 % more time a step, side by side (2.06 coupling "
+        "iterations a step against 2.01); 4 mm 5 % at 3.4 iterations, the tip's Courant "
+        "number (docs/results.md 'The mesh family'). Off by default until the accuracy "
+        "study says whether the family should have them. turek_hron: at the tip only, in "
+        "the column from the box around the cylinder to the tip (16 coarse cells; the "
+        "flag's root lies in the cylinder's layer), and the wake starts from the tip's "
+        "cell; under about 5.4 mm the coarse column cannot reach an even core at 1.15",
     )
 
     @model_validator(mode="after")
@@ -142,15 +156,20 @@ class Fluid(_Section):
     wall_grading: Annotated[float, Field(ge=1.0)] = Field(
         default=1.0,
         description="turek_hron: outermost over wall cell size around the cylinder and "
-        "beside the flag (1: uniform)",
+        "beside the flag (1: uniform); a fixed factor on every level, the other way to "
+        "grade than `layer` (give one of them). Grading 4 on FSI2 coarse was worse than "
+        "uniform (docs/results.md)",
     )
     layer: NearWallLayer | None = Field(
         default_factory=NearWallLayer,
         description="channel: the flag's near-wall layer (by default at its defaults; null: "
         "the earlier mesh, cells graded towards the flag by a fixed factor of 3 a "
         "half-height). At the coarse level's cells it raised the voltages 8.5 % toward "
-        "the converged values at the same cost (docs/results.md 'The mesh family'); other "
-        "geometries take none",
+        "the converged values at the same cost (docs/results.md 'The mesh family'). "
+        "turek_hron: none by default (the cells as wall_grading sets them); `layer: {}` "
+        "lays it at its defaults beside the flag, on into the wake (even at the outlet), "
+        "and radially around the cylinder, at the same cell count (instead of "
+        "wall_grading). existing: none",
     )
     dt: PositiveFloat = Field(
         default=2.0e-4,
@@ -243,10 +262,15 @@ class Fluid(_Section):
             )
         if self.geometry != "channel" and "layer" not in self.model_fields_set:
             self.layer = None  # the default is the channel's
-        if self.geometry != "channel" and self.layer is not None:
+        if self.geometry == "existing" and self.layer is not None:
             raise ValueError(
-                f"layer is only used with geometry 'channel' (got '{self.geometry}'; "
-                "turek_hron: wall_grading)"
+                "layer is only used with geometries 'channel' and 'turek_hron' (got 'existing')"
+            )
+        if self.geometry == "turek_hron" and self.layer is not None and self.wall_grading != 1.0:
+            raise ValueError(
+                f"give one of layer and wall_grading with geometry 'turek_hron', not both "
+                f"(got wall_grading={self.wall_grading:g} and a layer): both set the cells "
+                "at the walls"
             )
         if self.geometry != "channel" and self.flag_thickness != 0.0:
             raise ValueError(

@@ -78,3 +78,52 @@ def test_the_channels_layer_keeps_the_cell_count_and_moves_the_lumped_points_to_
         assert sum(f for f, _, _ in seg) == pytest.approx(1.0)
         assert all(abs(c * 24 - round(c * 24)) < 1e-9 for _, c, _ in seg)
     assert below == reverse(above)
+
+
+def test_a_coarse_level_too_coarse_for_the_layer_is_refined_as_laid():
+    """Turek-Hron's rows beside the flag: 90 mm in 6 coarse cells cannot hold a 2 mm first
+    cell growing by 1.15 (it would need 10.3 mm), so the coarse cells grow at the rate that
+    fills the edge, and level_layer cuts those cells on every level: coarse nodes are
+    fine's (12 cells) and finest's (24). Filling each level anew at its own growth, as
+    wall_layer alone does, would not."""
+    length, first = 0.09, 2e-3
+    coarse_h = np.array(cell_sizes(length, 6, spacing.level_layer(length, 6, 6, first, 1.15, 1.0)))
+    r = coarse_h[1:] / coarse_h[:-1]
+    assert coarse_h[0] == pytest.approx(first, rel=1e-9) and coarse_h.sum() == pytest.approx(length)
+    assert np.allclose(r, r[0]) and r[0] > 1.8  # 2 (g^6 - 1) / (g - 1) = 90 at g = 1.84
+    assert spacing.coarse_growth(length, 6, first, 1.15) == pytest.approx(r[0], rel=1e-9)
+    coarse = np.cumsum([0.0, *coarse_h])
+    for cells, s in ((12, 2.0), (24, 4.0)):
+        segs = spacing.level_layer(length, 6, cells, first, 1.15, s)
+        nodes = np.cumsum([0.0, *cell_sizes(length, cells, segs)])
+        assert nodes[:: int(s)] == pytest.approx(coarse, abs=1e-12)
+        assert nodes[1] == pytest.approx(level_first_cell(first, r[0], s), rel=1e-9)
+        anew = wall_layer(length, cells, level_first_cell(first, 1.15, s), level_growth(1.15, s))
+        anew_nodes = np.cumsum([0.0, *cell_sizes(length, cells, anew)])
+        assert np.abs(anew_nodes[:: int(s)] - coarse).max() > 1e-3
+    # where the coarse layer reaches its core, the channel's layer: the same segments
+    for s, cells in ((1.0, 24), (2.0, 48)):
+        ours = spacing.level_layer(0.3, 24, cells, first, 1.15, s)
+        assert ours == wall_layer(
+            0.3, cells, level_first_cell(first, 1.15, s), level_growth(1.15, s)
+        )
+    # a first cell no smaller than an even coarse cell: even on every level
+    assert spacing.level_layer(length, 6, 12, 0.02, 1.15, 2.0) == [(1.0, 1.0, 1.0)]
+
+
+def test_turek_hron_layer_at_the_same_cells_and_its_faces_along_the_flag():
+    from openfoam_cases.geometry.turek_hron import turek_hron
+
+    root = (0.05**2 - 0.01**2) ** 0.5
+    clamp, length = (0.2 + root, 0.2), 0.4 - root
+    plain = turek_hron(clamp, length)
+    layered = turek_hron(clamp, length, layer=ChannelLayer(2e-3))
+    assert layered.mesh.n_cells == plain.mesh.n_cells == 2096
+    assert plain.beam_faces is None  # even lumped points, as before
+    faces = np.asarray(layered.beam_faces)
+    # 8 radial cells from the root to the box (0.1 - root), then 16 even to the tip
+    assert faces.size == 8 + 16 + 1 and faces[-1] == pytest.approx(length)
+    assert faces[1] == pytest.approx(2e-3, rel=1e-9)
+    assert faces[8] == pytest.approx(0.1 - root) and np.diff(faces[8:]) == pytest.approx(0.3 / 16)
+    with pytest.raises(ValueError, match="one of layer and wall_grading"):
+        turek_hron(clamp, length, wall_grading=4.0, layer=ChannelLayer(2e-3))

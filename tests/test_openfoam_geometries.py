@@ -12,6 +12,7 @@ from numpy.testing import assert_allclose
 
 from openfoam_cases import BuildError, FluidRun, build_case, have_openfoam
 from openfoam_cases.foam import run_utility
+from openfoam_cases.geometry.spacing import level_first_cell
 from openfoam_cases.geometry.turek_hron import RADIUS, THICKNESS
 from openfoam_cases.shim import build_shim, find_shim
 from peh_scene import parse_scene
@@ -86,6 +87,102 @@ def test_turek_hron_wall_grading(tmp_path):
     # (6 cells) by 3: (3^(1/7) - 1) / (3^(8/7) - 1) * 8 * (3^(1/5) - 1) / (3^(6/5) - 1) * 6
     expected = 0.543 * 0.539
     assert reports[3.0].min_volume / reports[1.0].min_volume == pytest.approx(expected, rel=0.1)
+
+
+def _fill_growth(length, cells, first):
+    """The growth a cell of ``cells`` cells from ``first`` that fill ``length`` (bisection)."""
+    lo, hi = 1.0 + 1e-12, 4.0
+    for _ in range(200):
+        g = 0.5 * (lo + hi)
+        lo, hi = (g, hi) if first * (g**cells - 1) / (g - 1) < length else (lo, g)
+    return 0.5 * (lo + hi)
+
+
+def _nodes_on(points, a, b):
+    """Distances from ``a`` of the mesh points on the segment a -> b (z = 0), sorted."""
+    a, b = np.asarray(a), np.asarray(b)
+    t = (b - a) / np.linalg.norm(b - a)
+    p = points[points[:, 2] < 1e-9][:, :2] - a
+    along, off = p @ t, np.abs(p @ np.array([-t[1], t[0]]))
+    on = (off < 1e-9) & (along > -1e-9) & (along < np.linalg.norm(b - a) + 1e-9)
+    return np.sort(along[on])
+
+
+def test_turek_hron_layer(tmp_path):
+    """fluid.layer on the benchmark: the first cell beside the flag, on the cylinder and
+    along the flag at its root is the layer's on every level (the coarse level's growth
+    being the one that fills each edge: 6 and 8 cells cannot reach an even core), the
+    coarse nodes are nodes of fine, the wake's rows end even at the outlet, the cells at
+    the tip are end_cell's and the wake starts from them; the blocks still meet face to
+    face at the same cell count."""
+    first, end, growth = 2e-3, 8e-3, 1.15  # the default first cell, by its documented value
+    cx, cy, h = 0.2, 0.2, THICKNESS / 2
+    root = math.sqrt(RADIUS**2 - h**2)
+    c45 = (cx + RADIUS / math.sqrt(2), cy + RADIUS / math.sqrt(2))
+    # (edge, its start and end, coarse cells): beside the flag at the box edge, radially at
+    # 45 degrees, along the flag's face from its root to the box
+    edges = {
+        "row": ((cx + 0.1, cy + h), (cx + 0.1, cy + 0.1), 6),
+        "radial": (c45, (cx + 0.1, cy + 0.1), 8),
+        "flag": ((cx + root, cy + h), (cx + 0.1, cy + h), 8),
+    }
+    nodes, reports = {}, {}
+    for level in ("coarse", "medium", "fine"):
+        for layered in (False, True):
+            fluid = {"geometry": "turek_hron", "density": 1000.0, "viscosity": 1.0,
+                     "mesh": level, "dt": 1e-3}  # fmt: skip
+            if layered:
+                fluid["layer"] = {"end_cell": end}
+            elif level != "coarse":
+                continue
+            scene = parse_scene(
+                {
+                    "beam": {"clamp": [ROOT, 0.2], "length": 0.6 - ROOT, "elements": 20},
+                    "time": {"end": 0.01},
+                    "fluid": fluid,
+                }
+            )
+            case = build_case(scene, tmp_path / f"{level}{'L' if layered else ''}")
+            r = reports[level, layered] = case.mesh_report
+            assert r.ok, r.summary()
+            with FoamFile(case.path / "constant/polyMesh/boundary") as f:
+                assert "defaultFaces" not in dict(f[None])  # no unmatched block faces
+            if layered:
+                points = np.asarray(FoamFile(case.path / "constant/polyMesh/points")[None])
+                nodes[level] = {k: _nodes_on(points, a, b) for k, (a, b, _) in edges.items()}
+                nodes[level]["outlet"] = _nodes_on(points, (2.5, cy + h), (2.5, cy + 0.1))
+                nodes[level]["wake"] = _nodes_on(points, (0.6, cy + h), (2.5, cy + h))
+                nodes[level]["tip"] = _nodes_on(points, (0.3, cy + h), (0.6, cy + h))
+                nodes[level]["arc"] = np.asarray(
+                    sorted(
+                        RADIUS * math.atan2(y - cy, x - cx)
+                        for x, y, z in points
+                        if z < 1e-9 and abs(math.hypot(x - cx, y - cy) - RADIUS) < 1e-9
+                        and 0 < math.atan2(y - cy, x - cx) <= math.pi / 4 + 1e-9
+                    )
+                )  # fmt: skip
+    assert reports["coarse", True].cells == reports["coarse", False].cells == 2096
+    for level, s in (("coarse", 1.0), ("medium", 2**0.5)):
+        for key, (a, b, cells) in edges.items():
+            g = _fill_growth(math.dist(a, b), cells, first)
+            assert g > growth  # the coarse edge is too short a row for the layer's growth
+            expected = level_first_cell(first, g, s)
+            assert expected == pytest.approx(first * (g ** (1 / s) - 1) / (g - 1), rel=1e-12)
+            assert nodes[level][key][1] - nodes[level][key][0] == pytest.approx(expected, rel=1e-6)
+        # on the cylinder, along the arc from the flag root (6 coarse cells over 29 mm)
+        arc = nodes[level]["arc"]
+        g = _fill_growth(RADIUS * (math.pi / 4 - math.asin(h / RADIUS)), 6, first)
+        assert arc[1] - arc[0] == pytest.approx(level_first_cell(first, g, s), rel=1e-6)
+        # the outlet's rows are even; the tip's cells end_cell's (16 cells reach the core
+        # at 1.15) and the wake starts from the tip's cell
+        rows = {"coarse": 6, "medium": 8}[level]
+        outlet = nodes[level]["outlet"]
+        assert outlet.size == rows + 1 and np.diff(outlet) == pytest.approx(0.09 / rows)
+        tip_cell = np.diff(nodes[level]["tip"])[-1]
+        assert tip_cell == pytest.approx(level_first_cell(end, growth, s), rel=1e-6)
+        assert np.diff(nodes[level]["wake"])[0] == pytest.approx(tip_cell, rel=1e-6)
+    for key in ("row", "radial", "flag"):  # Richardson's family: every coarse node is fine's
+        assert nodes["fine"][key][::2] == pytest.approx(nodes["coarse"][key], abs=1e-9)
 
 
 def test_channel_plate_with_round_ends(tmp_path):

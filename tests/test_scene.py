@@ -43,6 +43,24 @@ def test_defaults_are_the_papers_flag():
         ),
         (
             {
+                "fluid": {"geometry": "turek_hron", "wall_grading": 4.0, "layer": {}},
+                "time": {"end": 1.0},
+            },
+            "fluid: give one of layer and wall_grading with geometry 'turek_hron'",
+        ),
+        (
+            {
+                "fluid": {
+                    "geometry": "existing",
+                    "case": {"path": "own", "beam_patches": ["flap"]},
+                    "layer": {},
+                },
+                "time": {"end": 1.0},
+            },
+            "fluid: layer is only used with geometries 'channel' and 'turek_hron'",
+        ),
+        (
+            {
                 "circuit": {
                     "electrode": [0.3, 0.5],
                     "segments": [{"electrode": [0.4, 0.6], "resistance": 100.0}],
@@ -107,6 +125,26 @@ def test_overrides_change_one_value_each_and_create_sections(tmp_path):
     assert tuple(scene.circuit.electrode) == (0.4, 0.7)
     assert scene.time.end == 0.5 and scene.beam.elements == 40
     assert load_scene(path).fluid.inlet_velocity == 15.0  # the file is left as it was
+
+
+def test_the_turek_hron_layer_is_off_by_default_and_set_by_override():
+    """The channel lays its layer by default; turek_hron only when asked, e.g. from the
+    command line with a nested --set, at the documented 2 mm default first cell."""
+    root = __import__("pathlib").Path(__file__).parents[1] / "config/scenes"
+    assert parse_scene({"fluid": {}, "time": {"end": 1.0}}).fluid.layer is not None
+    fsi2 = root / "turek_hron_fsi2.yaml"
+    assert load_scene(fsi2).fluid.layer is None
+    nu = 1e-3
+    assert load_scene(fsi2, ["fluid.layer={}"]).fluid.layer.first_cell_height(nu) == 2e-3
+    set_one = load_scene(fsi2, ["fluid.layer.first_cell=1.5e-3", "fluid.layer.growth=1.1"])
+    assert set_one.fluid.layer.first_cell_height(nu) == 1.5e-3
+    assert set_one.fluid.layer.growth == 1.1 and set_one.fluid.wall_grading == 1.0
+    fsi3 = load_scene(
+        root / "turek_hron_fsi3.yaml",
+        ["fluid.layer.stokes_fraction=0.25", "fluid.layer.frequency=5.46"],
+    )
+    stokes = (2 * nu / (2 * 3.141592653589793 * 5.46)) ** 0.5  # 7.6 mm
+    assert fsi3.fluid.layer.first_cell_height(nu) == pytest.approx(0.25 * stokes)
 
 
 @pytest.mark.parametrize(

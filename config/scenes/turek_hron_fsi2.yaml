@@ -1,8 +1,13 @@
 # Turek & Hron (2006) FSI2: the flag of FSI3, ten times heavier and four times softer,
 # in half the flow: large deflection at weak added mass. Beam with the plane-strain
 # modulus E / (1 - nu^2) = 1.4e6 / 0.84 Pa, rho_s = 1e4, rho_f = 1000, nu_f = 1e-3 m^2/s,
-# mean inflow 1 m/s (parabolic). Published tip u_y: 1.23e-3 +- 80.6e-3 m at 2.0 Hz.
+# mean inflow 1 m/s (parabolic). Reference tip u_y (Featflow's tables today,
+# openfoam_cases.geometry.turek_hron.REFERENCE): 1.30e-3 +- 81.6e-3 m at 1.93 Hz;
+# Turek & Hron (2006): 1.23e-3 +- 80.6e-3 m at 2.0 Hz.
 #   python -m beam_solver fsi config/scenes/turek_hron_fsi2.yaml --out results/fsi2
+# With the near-wall layer (none by default here; 2 mm first cell at coarse, growth 1.15;
+# the Stokes layer is 12.8 mm at 1.93 Hz; docs/design.md):
+#   ... --set fluid.mesh=medium --set 'fluid.layer={}'   (own first cell: fluid.layer.first_cell=M)
 beam:
   length: 0.351010205
   clamp: [0.248989795, 0.2]

@@ -33,6 +33,13 @@ def geometry_for(scene: Scene, refinement: float) -> Geometry:
     fluid = scene.fluid
     beam = scene.beam
     assert fluid is not None
+    layer = None
+    if fluid.layer is not None:
+        layer = ChannelLayer(
+            first_cell=fluid.layer.first_cell_height(fluid.viscosity / fluid.density),
+            growth=fluid.layer.growth,
+            end_cell=fluid.layer.end_cell,
+        )
     if fluid.geometry == "channel":
         if abs(beam.direction) > 1e-12:
             raise ValueError(
@@ -40,13 +47,6 @@ def geometry_for(scene: Scene, refinement: float) -> Geometry:
                 "bring your own case for an inclined beam"
             )
         d = fluid.domain
-        layer = None
-        if fluid.layer is not None:
-            layer = ChannelLayer(
-                first_cell=fluid.layer.first_cell_height(fluid.viscosity / fluid.density),
-                growth=fluid.layer.growth,
-                end_cell=fluid.layer.end_cell,
-            )
         return channel(
             tuple(beam.clamp),
             beam.length,
@@ -66,6 +66,10 @@ def geometry_for(scene: Scene, refinement: float) -> Geometry:
                 f"the Turek-Hron flag lies along +x, got beam.direction={beam.direction}"
             )
         return turek_hron(
-            tuple(beam.clamp), beam.length, refinement, wall_grading=fluid.wall_grading
+            tuple(beam.clamp),
+            beam.length,
+            refinement,
+            wall_grading=fluid.wall_grading,
+            layer=layer,
         )
     raise ValueError(f"unknown geometry '{fluid.geometry}'")

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Block", "Patch", "Baffle", "BlockMesh2D", "Geometry", "MESH_LEVELS"]
+__all__ = ["Block", "Edges", "Patch", "Baffle", "BlockMesh2D", "Geometry", "MESH_LEVELS"]
 
 #: Refinement factor per direction of each mesh level (the cell count doubles per level;
 #: finer has about the paper's 1e5 degrees of freedom, finest four times fine's cells).
@@ -26,6 +26,23 @@ MESH_LEVELS: dict[str, float] = {
 
 
 @dataclass(frozen=True)
+class Edges:
+    """Two spacings of one block direction, one on each of its two edges in the plane
+    (blockMesh's ``edgeGrading``; the cells inside blend from one to the other).
+
+    Attributes
+    ----------
+    first : on the edge from corner 0 (0 -> 1 along the first direction, 0 -> 3 along
+        the second)
+    second : on the opposite edge (3 -> 2 along the first direction, 1 -> 2 along the
+        second)
+    """
+
+    first: Any
+    second: Any
+
+
+@dataclass(frozen=True)
 class Block:
     """A quadrilateral block.
 
@@ -33,9 +50,10 @@ class Block:
     ----------
     corners : 4 vertex indices, counterclockwise in (x, y)
     cells : (nx, ny) cell counts along the first (corner 0 -> 1) and second edge
-    grading : (gx, gy) simpleGrading of each direction: an expansion ratio (last cell /
+    grading : (gx, gy) grading of each direction: an expansion ratio (last cell /
         first cell), or blockMesh's segments ``[(length fraction, cell fraction,
-        expansion), ...]`` (``spacing``)
+        expansion), ...]`` (``spacing``), both for the direction's two edges
+        (simpleGrading), or :class:`Edges` for one on each (edgeGrading)
     """
 
     corners: tuple[int, int, int, int]
@@ -106,8 +124,7 @@ class BlockMesh2D:
                 "hex",
                 [a, c1, c2, c3, a + n, c1 + n, c2 + n, c3 + n],
                 [b.cells[0], b.cells[1], 1],
-                "simpleGrading",
-                [_grading(b.grading[0]), _grading(b.grading[1]), 1],
+                *_block_grading(b.grading),
             ]
         edges: list[Any] = []
         for (i, j), (x, y) in self.arcs:
@@ -130,6 +147,20 @@ class BlockMesh2D:
             "boundary": boundary,
             "mergePatchPairs": [],
         }
+
+
+def _block_grading(grading: tuple[Any, Any]) -> list[Any]:
+    """``simpleGrading (gx gy 1)``, or ``edgeGrading`` with its twelve edges where a
+    direction has :class:`Edges`: 0-1, 3-2, 7-6, 4-5 (x), 0-3, 1-2, 5-6, 4-7 (y), then z
+    (4-7 are 0-3 extruded, so the back edges repeat the front ones)."""
+    if not any(isinstance(g, Edges) for g in grading):
+        return ["simpleGrading", [_grading(grading[0]), _grading(grading[1]), 1]]
+    edges: list[Any] = []
+    for g in grading:
+        first, second = (g.first, g.second) if isinstance(g, Edges) else (g, g)
+        first, second = _grading(first), _grading(second)
+        edges += [first, second, second, first]
+    return ["edgeGrading", [*edges, 1, 1, 1, 1]]
 
 
 def _grading(g: Any) -> Any:

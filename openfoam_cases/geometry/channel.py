@@ -64,6 +64,9 @@ GRADING = {"upstream": 4.0, "downstream": 4.0, "transverse": 3.0}
 class ChannelLayer:
     """The near-wall layer of the flag, in coarse-level lengths (spacing.level_first_cell).
 
+    The Turek-Hron geometry takes the same layer (``turek_hron``: there also on the
+    cylinder, and ``end_cell`` at the tip only).
+
     Attributes
     ----------
     first_cell : height of the cell on the flag's faces, m

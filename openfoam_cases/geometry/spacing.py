@@ -9,6 +9,11 @@ coarse cells each cut in ``s`` (the family that Richardson extrapolation assumes
 A spacing is a list of :data:`Segment` ``(length fraction, cell fraction, expansion)``
 entries, the form of blockMesh's ``simpleGrading`` with several segments on an edge;
 expansion is the last over the first cell of the segment, along the edge.
+
+Where the coarse level has too few cells for the layer (its cells cannot reach the even
+core at the layer's growth), :func:`level_layer` takes the growth the coarse cells do
+take, the one that fills the edge, as the family's: every level then cuts those coarse
+cells, instead of filling the edge at a growth of its own.
 """
 
 from __future__ import annotations
@@ -26,6 +31,8 @@ __all__ = [
     "cell_sizes",
     "level_growth",
     "level_first_cell",
+    "coarse_growth",
+    "level_layer",
 ]
 
 Segment = tuple[float, float, float]
@@ -128,3 +135,35 @@ def level_first_cell(first: float, growth: float, refinement: float) -> float:
     so that the layer's coarse nodes are nodes of every level that doubles the cells."""
     g = level_growth(growth, refinement)
     return first * (g - 1.0) / (g**refinement - 1.0)
+
+
+def coarse_growth(length: float, cells: int, first: float, growth: float) -> float:
+    """The growth a cell of the coarse layer that :func:`wall_layer` lays: ``growth``
+    where ``cells`` cells from ``first`` reach the even core, else the growth that just
+    fills ``length`` (1: even cells, a first cell no smaller than an even division)."""
+    if cells < 2 or first * cells >= length:
+        return 1.0
+    if _layer_length(first, growth, cells) > length:
+        return growth
+    return _solve_growth(length, cells, first)
+
+
+def level_layer(
+    length: float, coarse_cells: int, cells: int, first: float, growth: float, refinement: float
+) -> list[Segment]:
+    """The layer of an edge at a level of ``cells`` cells that refines the coarse level
+    (``coarse_cells`` cells, first cell ``first``, ``growth``) by ``refinement``.
+
+    The family's growth is the coarse layer's (:func:`coarse_growth`), so a coarse level
+    too coarse for ``growth`` is refined as laid, not filled anew on each level: at twice
+    the coarse cells every other node is a coarse node, and the first cell is
+    :func:`level_first_cell` of that growth.
+    """
+    g = coarse_growth(length, coarse_cells, first, growth)
+    if g == 1.0 or cells < 2:
+        return [(1.0, 1.0, 1.0)]
+    g_level = level_growth(g, refinement)
+    h = level_first_cell(first, g, refinement)
+    if abs(_layer_length(h, g_level, cells) - length) <= 1e-9 * length:
+        return from_first_cell(length, cells, h)  # the coarse fill, cut: one segment
+    return wall_layer(length, cells, h, g_level)
