@@ -1,5 +1,9 @@
 """Our own OpenFOAM library (``src/``): built against Debian's OpenFOAM 1912 at set-up.
 
+It holds the rbf mesh motion (``rbfBeamDisplacement``, ``fluid.mesh_motion: rbf``) and the
+wall shear stress from a second-order wall gradient (``secondOrderWallShearStress``,
+``fluid.wall_gradient: second_order``).
+
 Debian's binary packages ship no OpenFOAM headers; its source package does (the whole
 v1912 tree the binaries were built from: ``apt-get source openfoam``, with ``deb-src``
 lines for the same suites). ``wmake/wmakeLnInclude`` links each needed library's headers
@@ -30,6 +34,7 @@ __all__ = [
     "TYPES",
     "library_path",
     "find_library",
+    "require_library",
     "find_source_tree",
     "build_library",
     "check_library",
@@ -38,17 +43,19 @@ __all__ = [
 SRC = Path(__file__).parent / "src"
 SOURCES = sorted(SRC.glob("*.C"))
 #: the run-time type names the library must define
-TYPES = ("rbfBeamDisplacement",)
+TYPES = ("rbfBeamDisplacement", "secondOrderWallShearStress")
 #: headers needed, as folders of the source tree's src/
 INCLUDES = ("OpenFOAM", "OSspecific/POSIX", "finiteVolume", "meshTools", "dynamicMesh",
-            "fvMotionSolver", "lumpedPointMotion")  # fmt: skip
+            "fvMotionSolver", "lumpedPointMotion", "TurbulenceModels/turbulenceModels",
+            "TurbulenceModels/incompressible")  # fmt: skip
 #: wmake's linux64GccDPInt32Opt flags (Debian's build): without WM_DP or NoRepository
 #: nothing compiles; WM_LABEL_SIZE must be the binaries' 32
 FLAGS = (
     "-std=c++11", "-m64", "-DOPENFOAM=1912", "-DWM_DP", "-DWM_LABEL_SIZE=32",
     "-DNoRepository", "-ftemplate-depth-100", "-fPIC", "-O3", "-shared",
 )  # fmt: skip
-LIBS = ("-lfiniteVolume", "-ldynamicMesh", "-llumpedPointMotion", "-lOpenFOAM")
+LIBS = ("-lfiniteVolume", "-ldynamicMesh", "-llumpedPointMotion", "-lturbulenceModels",
+        "-lincompressibleTurbulenceModels", "-lOpenFOAM")  # fmt: skip
 
 
 class LibraryError(RuntimeError):
@@ -72,6 +79,18 @@ def find_library() -> Path | None:
     """The built library of the current sources, or None."""
     path = library_path()
     return path if path.is_file() else None
+
+
+def require_library(setting: str) -> Path:
+    """The built library, for the scene setting ``setting`` that needs it (named in the
+    error when it is not built)."""
+    lib = find_library()
+    if lib is None:
+        raise LibraryError(
+            f"{setting} needs our OpenFOAM library, which is not built: "
+            "run 'python -m openfoam_cases build-library' (bash .ci/setup does)"
+        )
+    return lib
 
 
 def find_source_tree() -> Path | None:
