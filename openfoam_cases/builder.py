@@ -300,7 +300,7 @@ def build_case(
             )
         }
         if fluid.viscous_traction:
-            functions.update(traction_functions(list(geometry.beam_patches)))
+            functions.update(traction_functions(list(geometry.beam_patches), fluid.wall_gradient))
         write_controls(tmp, fluid, end_time, functions)
         _write_mesh(tmp, geometry, say)
         _write_fields(tmp, geometry, fluid)

@@ -159,15 +159,9 @@ def write_coupling(
     libs = ["fvMotionSolvers"]
     coeffs: dict[str, Any] = {"diffusivity": ("quadratic", "inverseDistance", list(beam_patches))}
     if mesh_motion == "rbf":
-        from .foam_lib import LibraryError, find_library
+        from .foam_lib import require_library
 
-        lib = find_library()
-        if lib is None:
-            raise LibraryError(
-                "fluid.mesh_motion: rbf needs our OpenFOAM library, which is not built: "
-                "run 'python -m openfoam_cases build-library' (bash .ci/setup does)"
-            )
-        libs.append(f'"{lib}"')
+        libs.append(f'"{require_library("fluid.mesh_motion: rbf")}"')
         fixed = [n for n, kind in patch_types(case).items()
                  if n not in beam_patches and kind not in CONSTRAINT_TYPES]  # fmt: skip
         sliding = axis_normal_patches(case, fixed) if fluid.rbf_sliding_walls else []

@@ -116,7 +116,7 @@ def _add_coupling_controls(case: Path, scene: Scene, end_time: float | None, dep
             beams, fluid.density, (*scene.beam.clamp, 0.5 * depth)
         )
         if fluid.viscous_traction:
-            functions.update(traction_functions(beams))
+            functions.update(traction_functions(beams, fluid.wall_gradient))
         f["functions"] = functions
     with FoamFile(case / "system/fvSolution") as f:
         solvers = f["solvers"]

@@ -41,7 +41,8 @@ RAMP_STEPS, HOLD_STEPS = 10, 3
 #: fields taken from the source: the flow; the rest is the new case's own or rebuilt
 MAPPED = ("U", "p")
 #: fields of the moved time that pimpleFoam rebuilds from U, or that belong to the ramp
-_DROPPED = ("phi", "Uf", "U_0", "Uf_0", "p_0", "wallShearStress", "meshPhi_0")
+_DROPPED = ("phi", "Uf", "U_0", "Uf_0", "p_0", "wallShearStress", "secondOrderWallShearStress",
+            "meshPhi_0")  # fmt: skip
 
 
 def map_flow_onto(

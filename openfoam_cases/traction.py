@@ -1,12 +1,17 @@
 """Viscous traction on the beam: wall shear stress sampled every step, lumped to the points.
 
 forces.out holds the pressure part only. When a scene asks for viscous traction the case
-gets two function objects: ``wallShearStress`` on the beam patches and a ``surfaces``
-sampler writing it with the patch faces (VTK) every time step. At each new time step the
-sampler's latest output (the step just finished) is read, each face's force
+gets two function objects: one computing the wall shear stress on the beam patches and a
+``surfaces`` sampler writing it with the patch faces (VTK) every time step. At each new time
+step the sampler's latest output (the step just finished) is read, each face's force
 ``-rho * tau_w * A`` (OpenFOAM's wall shear stress is kinematic and acts on the fluid) is
 given to the nearest lumped point with its moment about that point, and the sums are handed
 over with every exchange of the new step: viscous traction lags one step behind.
+
+``fluid.wall_gradient`` chooses the function object: OpenFOAM's ``wallShearStress`` (the
+patch's one-sided snGrad, first order in the first cell's height) or our
+``secondOrderWallShearStress`` (openfoam_cases.foam_lib: a quadratic through the first two
+cells' centres and the wall). Each writes its own field; the sample holds one of them.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ import base64
 import re
 import shutil
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -25,20 +30,34 @@ __all__ = [
     "traction_functions",
     "TractionSampler",
     "SAMPLER",
+    "SHEAR_FIELDS",
     "read_patch_sample",
     "discard_samples_after",
 ]
 
 #: Name of the sampling function object (its output is postProcessing/<SAMPLER>/<time>/).
 SAMPLER = "beamShearSample"
+#: fluid.wall_gradient -> the function object's type, which is also the field it writes
+SHEAR_FIELDS = {"first_order": "wallShearStress", "second_order": "secondOrderWallShearStress"}
 
 
-def traction_functions(patches: list[str]) -> dict[str, Any]:
-    """Function objects computing and sampling wall shear stress on ``patches``."""
+def traction_functions(
+    patches: list[str], wall_gradient: Literal["first_order", "second_order"] = "first_order"
+) -> dict[str, Any]:
+    """Function objects computing and sampling wall shear stress on ``patches``, with
+    OpenFOAM's one-sided wall gradient (first_order) or ours from two cells (second_order,
+    which needs our OpenFOAM library)."""
+    field = SHEAR_FIELDS[wall_gradient]
+    if wall_gradient == "second_order":
+        from .foam_lib import require_library
+
+        libs = [f'"{require_library("fluid.wall_gradient: second_order")}"']
+    else:
+        libs = ["fieldFunctionObjects"]
     return {
         "beamShear": {
-            "type": "wallShearStress",
-            "libs": ["fieldFunctionObjects"],
+            "type": field,
+            "libs": libs,
             "patches": list(patches),
             "writeControl": "writeTime",
             "log": False,
@@ -50,7 +69,7 @@ def traction_functions(patches: list[str]) -> dict[str, Any]:
             "writeInterval": 1,
             "surfaceFormat": "vtk",
             "interpolationScheme": "cellPoint",
-            "fields": ["wallShearStress"],
+            "fields": [field],
             "surfaces": {
                 p: {"type": "patch", "patches": [p], "interpolate": False} for p in patches
             },
@@ -66,7 +85,8 @@ _TYPES = {b"Float32": np.float32, b"Float64": np.float64, b"Int32": np.int32, b"
 
 
 def read_patch_sample(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Face centres (m, 3), areas (m,) and wall shear stress (m, 3) of one sampled patch.
+    """Face centres (m, 3), areas (m,) and wall shear stress (m, 3) of one sampled patch
+    (whichever of :data:`SHEAR_FIELDS` it holds).
 
     The sampler's .vtp holds every array inline, base64 with one UInt64 byte count in
     front. Read here in a fraction of a millisecond; pyvista's reader and its cell
@@ -78,20 +98,24 @@ def read_patch_sample(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     for kind, name, ncomp, data in _ARRAY.findall(raw):
         values = np.frombuffer(base64.b64decode(data)[8:], dtype=_TYPES[kind])
         arrays[name.decode()] = values.reshape(-1, int(ncomp)) if ncomp else values
-    needed = {"Points", "connectivity", "offsets", "wallShearStress"}
+    field = next((f for f in SHEAR_FIELDS.values() if f in arrays), None)
+    needed = {"Points", "connectivity", "offsets"}
     offsets = arrays.get("offsets")
-    if needed <= arrays.keys() and np.all(np.diff(offsets, prepend=0) == 4):
+    if field and needed <= arrays.keys() and np.all(np.diff(offsets, prepend=0) == 4):
         quads = arrays["Points"].astype(float)[arrays["connectivity"].reshape(-1, 4)]
         # a planar quadrilateral's area is half the cross product of its diagonals
         diag = np.cross(quads[:, 2] - quads[:, 0], quads[:, 3] - quads[:, 1])
         area = 0.5 * np.linalg.norm(diag, axis=1)
-        return quads.mean(axis=1), area, arrays["wallShearStress"].astype(float)
+        return quads.mean(axis=1), area, arrays[field].astype(float)
     import pyvista as pv
 
     surf = pv.read(path)
     area = np.asarray(surf.compute_cell_sizes(length=False, area=True, volume=False)["Area"])
     centres = np.asarray(surf.cell_centers().points)
-    return centres, area, np.asarray(surf.cell_data["wallShearStress"], dtype=float)
+    field = next((f for f in SHEAR_FIELDS.values() if f in surf.cell_data), None)
+    if field is None:
+        raise KeyError(f"{path}: no wall shear stress ({', '.join(SHEAR_FIELDS.values())})")
+    return centres, area, np.asarray(surf.cell_data[field], dtype=float)
 
 
 class TractionSampler:

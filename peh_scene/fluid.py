@@ -232,6 +232,18 @@ class Fluid(_Section):
         description="add wall shear stress to the beam load (lagged one step); off: the "
         "pressure load alone",
     )
+    wall_gradient: Literal["first_order", "second_order"] = Field(
+        default="first_order",
+        description="the wall-normal velocity gradient of the viscous traction: "
+        "first_order, OpenFOAM's wallShearStress (the one-sided difference from the first "
+        "cell's centre to the wall, low by about half the first cell over the profile's "
+        "curvature length: 5.7 % in a 12 mm Stokes layer on the coarse 2 mm layer); or "
+        "second_order, our secondOrderWallShearStress (a quadratic through the wall and "
+        "the centres of the first two cells along the normal, exact for a parabola; 0.7 % "
+        "there; needs the library that 'python -m openfoam_cases build-library' builds). "
+        "second_order is the measured candidate for the default, which waits for a "
+        "coupled run (tests/test_wall_gradient.py)",
+    )
 
     @model_validator(mode="after")
     def _case_matches_geometry(self) -> Fluid:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from foamlib import FoamCase, FoamFieldFile
+from foamlib import FoamCase, FoamFieldFile, FoamFile
 
 from openfoam_cases import have_openfoam
 from openfoam_cases.case_setup import write_dict
@@ -65,6 +65,17 @@ def _block_mesh(cells_y: int, growth: float, height: float) -> dict:
             ("frontAndBack", {"type": "empty", "faces": [[0, 3, 2, 1], [4, 5, 6, 7]]}),
         ],
     }
+
+
+def _viscous_forces(path: Path) -> dict[float, np.ndarray]:
+    """Time -> the viscous force (x, y) of a ``forces`` function object's force.dat (the
+    last row of a repeated time)."""
+    rows = {}
+    for line in path.read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            values = line.replace("(", " ").replace(")", " ").split()
+            rows[float(values[0])] = np.array(values[7:9], dtype=float)
+    return rows
 
 
 def _shear(tmp_path, library, velocity, cells_y=10, growth=1.2, height=H, first_order=0):
@@ -227,3 +238,41 @@ def test_without_a_second_cell_it_is_openfoams_first_order_stress(tmp_path, libr
     for wall in WALLS:
         np.testing.assert_allclose(shear["ours"][wall], shear["openfoam"][wall], atol=1e-15)
         assert np.abs(shear["ours"][wall][:, 0]).min() > 0.0
+
+
+def test_a_built_case_samples_ours_and_hands_it_over_as_the_viscous_traction(tmp_path, library):
+    """fluid.wall_gradient: second_order builds the case with our function object, its
+    field is what the sampler writes every step, and the lumped traction is made of it.
+    On the still flag in a flow started from rest it lies above the viscous part of
+    OpenFOAM's ``forces`` (the one-sided gradient's) by 24 % after the first step and 7 %
+    after the fourth: the first-order error shrinks as the layer grows from the wall."""
+    from openfoam_cases import FluidRun, build_case
+    from openfoam_cases.traction import SAMPLER
+    from peh_scene import parse_scene
+
+    scene = parse_scene({
+        "beam": {"elements": 20},
+        "time": {"end": 1.0},
+        "fluid": {"cells_along_beam": 16, "dt": 1e-3, "outer_correctors": 2,
+                  "wall_gradient": "second_order"},
+    })  # fmt: skip
+    case = build_case(scene, tmp_path / "c", end_time=0.005)
+    functions = FoamFile(case.path / "system/controlDict")["functions"]
+    assert functions["beamShear"]["type"] == "secondOrderWallShearStress"
+    got = {}
+    with FluidRun(case) as fluid:
+        pts, ang = fluid.rest()
+        prev = None
+        while (ex := fluid.wait_forces()) is not None:
+            if ex.new_step and prev is not None:
+                got[prev] = ex.traction.sum(axis=0)
+            if ex.new_step:
+                prev = ex.time
+            fluid.send_motion(pts, ang)
+    sample = next((case.path / "postProcessing" / SAMPLER).rglob("*.vtp")).read_bytes()
+    assert b"Name='secondOrderWallShearStress'" in sample
+    viscous = _viscous_forces(case.path / "postProcessing/beamForces/0/force.dat")
+    assert len(got) == 4
+    ratio = [got[t][0] / (viscous[t][0] / case.manifest.depth) for t in sorted(got)]
+    assert 1.0 < ratio[-1] < 1.1 and ratio[0] > 1.2
+    assert np.all(np.diff(ratio) < 0)
