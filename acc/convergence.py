@@ -186,13 +186,15 @@ def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float =
         The level's name, or None when no level run meets the rule.
     verdicts : list of dict
         Per level (coarsest first, only levels run on every branch): ``level``,
-        ``meets``, ``worst_voltage_error_percent``, ``worst_range_shift_mm`` and
-        ``breaches``, one record a breach of the rule: ``condition``, ``quantity``
+        ``meets``, ``worst_voltage_error_percent``, ``worst_range_shift_mm``,
+        ``unmeasured`` (below) and ``breaches``, one record a breach of the rule: ``condition``, ``quantity``
         (one of :data:`RULE_VOLTAGES`) and ``error_percent`` for a voltage;
         ``condition``, ``study`` and ``shift_mm`` for an ACC range.
 
-    A level that is its own reference has no error: it meets the voltage part by
-    construction, which is why the verdicts name the reference.
+    A level that is its own reference (the finest run where the three finest levels
+    have no clean order) has no error: its voltage is ``unmeasured`` (``condition``,
+    ``quantity``), and a level with an unmeasured voltage does not meet the rule (it
+    would by construction).
     """
     branches = sorted({r["branch"] for r in rows})
     by = {(r["branch"], r["level"]): r for r in rows if r["kind"] == "level"}
@@ -201,11 +203,13 @@ def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float =
         runs = [by.get((b, level)) for b in branches]
         if not runs or any(r is None for r in runs):
             continue
-        breaches, worst_v, worst_mm = [], 0.0, 0.0
+        breaches, unmeasured, worst_v, worst_mm = [], [], 0.0, 0.0
         for r in runs:
             for q in RULE_VOLTAGES:
                 e = r.get(f"{q}_error_percent")
                 if e is None:
+                    if r.get(q) is not None:  # its own reference: no error to judge
+                        unmeasured.append({"condition": r["condition"], "quantity": q})
                     continue
                 worst_v = max(worst_v, abs(e))
                 # the same allowance as the range's: an error of exactly the tolerance,
@@ -221,10 +225,11 @@ def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float =
                 if mm > range_mm + 1e-9:
                     breaches.append({"condition": r["condition"], "study": study,
                                      "shift_mm": mm})  # fmt: skip
-        verdicts.append({"level": level, "meets": not breaches, "breaches": breaches,
-                         "worst_voltage_error_percent": worst_v,
+        meets = not breaches and not unmeasured
+        verdicts.append({"level": level, "meets": meets, "breaches": breaches,
+                         "unmeasured": unmeasured, "worst_voltage_error_percent": worst_v,
                          "worst_range_shift_mm": worst_mm})  # fmt: skip
-        if not breaches and chosen is None:
+        if meets and chosen is None:
             chosen = level
     return chosen, verdicts
 

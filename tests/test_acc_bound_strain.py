@@ -359,7 +359,8 @@ def test_a_range_one_station_step_off_meets_the_level_rule():
     assert shift["f_medium"] == pytest.approx(5.0, abs=1e-9) and shift["f_coarse"] > 5.0
     chosen, verdicts = level_rule(rows)
     assert chosen == "medium"
-    assert [v["meets"] for v in verdicts] == [False, True, True]
+    # fine is its own reference: unmeasured, so it does not meet the rule by construction
+    assert [v["meets"] for v in verdicts] == [False, True, False]
     exact = [dict(r, tip_acc_V_error_percent=-3.0) if r["level"] == "medium" else r for r in rows]
     assert level_rule(exact)[0] == "medium"
 

@@ -136,6 +136,27 @@ def test_the_level_rule_picks_the_cheapest_level_that_meets_both_parts():
     assert chosen is None and verdicts[-1]["worst_voltage_error_percent"] == 4.0
 
 
+def test_a_level_that_is_its_own_reference_does_not_meet_the_level_rule():
+    """Voltages of three levels from with_errors: on the fast branch 100 (1 - 0.04 h^2)
+    (Richardson: fine within 1 %), on the slow branch differences that do not shrink
+    (order below 1: the fine run is its own reference). Fine meets the voltage part on
+    the fast branch only; the slow branch's fine voltage is unmeasured, so no level
+    meets the rule, and the verdict names that run."""
+    rows = []
+    for lvl, x, slow in zip(("coarse", "medium", "fine"), H, (90.0, 95.0, 99.0), strict=False):
+        rows.append(_row(f"f_{lvl}", lvl, "level", 0.1, voltage_peak_V=100 * (1 - 0.04 * x**2)))
+        rows.append(_row(f"s_{lvl}", lvl, "level", 0.1, voltage_peak_V=slow))
+    rows, refs = with_errors(rows)
+    assert "Richardson" in refs["f:voltage_peak_V"]["how"]
+    assert refs["s:voltage_peak_V"]["run"] == "s_fine"
+    chosen, verdicts = level_rule(rows, voltage_percent=3.0)
+    assert chosen is None
+    fine = verdicts[-1]
+    assert fine["level"] == "fine" and fine["breaches"] == [] and not fine["meets"]
+    assert fine["unmeasured"] == [{"condition": "s_fine", "quantity": "voltage_peak_V"}]
+    assert verdicts[1]["unmeasured"] == [] and verdicts[1]["breaches"]  # s_medium 4 % off
+
+
 def test_two_levels_extrapolate_within_the_band_of_orders_they_are_given():
     """Voltages 100 (1 - 0.2 h^p) with p = 1.2 (fast) and 1.4 (slow) on three levels:
     the band of observed orders is [1.2, 1.4]; the coarse-medium estimate at its middle

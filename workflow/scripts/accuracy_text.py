@@ -112,6 +112,15 @@ def breach_text(breach: dict) -> str:
     return f"{run} {breach['study']} ACC range moved {breach['shift_mm']:.0f} mm"
 
 
+def _unmeasured_text(unmeasured) -> str:
+    """A verdict's runs that are their own reference, in words (empty when none)."""
+    runs = sorted({u["condition"] for u in unmeasured or ()})
+    if not runs:
+        return ""
+    return (f", but {', '.join(runs)} {'is' if len(runs) == 1 else 'are'} "
+            "its branch's reference (no clean order from three levels): unmeasured")  # fmt: skip
+
+
 def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
     """:func:`acc.convergence.level_rule` in one paragraph (the report's and the docs'
     words); ``range_mm`` (mm) and ``voltage_percent`` (%) are the rule's tolerances."""
@@ -123,7 +132,7 @@ def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: fl
                else "no level run meets it")  # fmt: skip
     per = "; ".join(
         f"{v['level']}: ACC ranges within {v['worst_range_shift_mm']:.0f} mm, voltages up to "
-        f"{v['worst_voltage_error_percent']:.1f} % off"
+        f"{v['worst_voltage_error_percent']:.1f} % off" + _unmeasured_text(v.get("unmeasured"))
         for v in verdicts
     )
     return head + verdict + (f" ({per})." if per else ".")
