@@ -187,9 +187,9 @@ def level_rule(rows: list[dict], range_mm: float = 5.0, voltage_percent: float =
     verdicts : list of dict
         Per level (coarsest first, only levels run on every branch): ``level``,
         ``meets``, ``worst_voltage_error_percent``, ``worst_range_shift_mm``,
-        ``unmeasured`` (below) and ``breaches``, one record a breach of the rule: ``condition``, ``quantity``
-        (one of :data:`RULE_VOLTAGES`) and ``error_percent`` for a voltage;
-        ``condition``, ``study`` and ``shift_mm`` for an ACC range.
+        ``unmeasured`` (below) and ``breaches``, one record a breach of the rule:
+        ``condition``, ``quantity`` (one of :data:`RULE_VOLTAGES`) and ``error_percent``
+        for a voltage; ``condition``, ``study`` and ``shift_mm`` for an ACC range.
 
     A level that is its own reference (the finest run where the three finest levels
     have no clean order) has no error: its voltage is ``unmeasured`` (``condition``,
