@@ -117,8 +117,8 @@ def _unmeasured_text(unmeasured) -> str:
     runs = sorted({u["condition"] for u in unmeasured or ()})
     if not runs:
         return ""
-    return (f", but {', '.join(runs)} {'is' if len(runs) == 1 else 'are'} "
-            "its branch's reference (no clean order from three levels): unmeasured")  # fmt: skip
+    said = "is its branch's reference" if len(runs) == 1 else "are their branches' references"
+    return f", but {', '.join(runs)} {said} (no clean order from three levels): unmeasured"
 
 
 def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
