@@ -71,6 +71,10 @@ conditions:
   f_rhoinf0p6: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, time.rho_inf: 0.6}
   f_rhoinf0p95: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, time.rho_inf: 0.95}
   f_inviscid: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.viscous_traction: false}
+  # the interface: coarse's 21 lumped points (one per two fluid cells along the beam)
+  # halved and doubled
+  f_lumped11: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.lumped_points: 11}
+  f_lumped41: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, fluid.lumped_points: 41}
   f_linear: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, beam.theory: linear}
   # beam elements change the beam's state: from rest
   f_beam58: {fluid.inlet_velocity: 15.0, fluid.density: 20.0, beam.elements: 58}
@@ -127,6 +131,8 @@ warm_start_from:
   f_rhoinf0p6: f_coarse
   f_rhoinf0p95: f_coarse
   f_inviscid: f_coarse
+  f_lumped11: f_coarse
+  f_lumped41: f_coarse
   f_linear: f_coarse
   s_coarse_dt2: s_coarse
   s_coarse_dth: s_coarse
