@@ -138,11 +138,13 @@ def test_the_incomplete_report_tables_the_finished_conditions_no_flutter_as_zero
 def test_the_report_quotes_only_the_accuracy_record_its_config_names(tmp_path):
     """No record named: the study's expected error is unknown (the workflow reads no
     benchmark record of its own accord); a record named: its errors of the study's level."""
-    record = tmp_path / "accuracy_runs.json"
+    record = tmp_path / "accuracy_layer_runs.json"
     record.write_text(json.dumps([{
         "condition": "f_coarse", "branch": "f", "kind": "level", "level": "coarse",
         "frequency_hz_error_percent": -1.0, "tip_amplitude_m_error_percent": 2.0,
         "voltage_peak_V_error_percent": 3.0}]))  # fmt: skip
+    (tmp_path / "accuracy_layer_pareto.png").write_bytes(b"png of this record")
+    (tmp_path / "accuracy_pareto.png").write_bytes(b"png of another record")
 
     def report(*more):
         run = subprocess.run(
@@ -158,6 +160,9 @@ def test_the_report_quotes_only_the_accuracy_record_its_config_names(tmp_path):
     assert "unknown" not in quoted
     said = "f_coarse: frequency -1.0 %, tip amplitude +2.0 %, full-coverage voltage +3.0 %"
     assert said in quoted
+    # the record's own figure, not another record's beside it
+    assert "(accuracy_layer_pareto.png)" in quoted
+    assert (tmp_path / "results/accuracy_layer_pareto.png").read_bytes() == b"png of this record"
 
 
 def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_voltage(tmp_path):

@@ -112,7 +112,8 @@ def expected_error_note(errors, study, level):
 def accuracy_section(accuracy, record, results, level):
     """The accuracy study's figure and table, from the record the config names (glue:
     the numbers are that record's)."""
-    figure = record.with_name("accuracy_pareto.png")
+    # the record's own figure: <name>_runs.json beside <name>_pareto.png
+    figure = record.with_name(record.name.removesuffix("_runs.json") + "_pareto.png")
     L = ["## Accuracy", ""]
     if level:
         errs = level_error(accuracy, level)
