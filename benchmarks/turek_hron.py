@@ -53,6 +53,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
     out = {
         "run": rel(run_dir),
         "mesh": scene.fluid.mesh,
+        "mesh_motion": scene.fluid.mesh_motion,
         "viscous_traction": scene.fluid.viscous_traction,
         "wall_grading": scene.fluid.wall_grading,
         **_layer(scene.fluid),
@@ -124,6 +125,8 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
             f"{row['mesh']} ({row['cells']} cells), {row['rotation']} rotations, "
             f"rho_inf {row['rho_inf']:g}, reuse {row['reuse']}"
         )
+        if row.get("mesh_motion", "laplacian") != "laplacian":
+            label += f", {row['mesh_motion']} motion"
         if row["wall_grading"] != 1.0:
             label += f", grading {row['wall_grading']:g}"
         if row.get("layer_first_cell_m") is not None:
