@@ -10,6 +10,8 @@
 # the default study's mesh, and the default study's rbf motion; the
 # Laplacian's records (accuracy_runs.*, on the channel graded by 3):
 # --config 'set={fluid.mesh_motion: laplacian, fluid.layer: null}' name=accuracy_laplacian.
+# The same study on the layer with 8 mm ends, or with the second-order wall gradient:
+# --configfile config/accuracy.yaml config/accuracy_ends.yaml (accuracy_wallgrad.yaml).
 #   snakemake --configfile config/accuracy.yaml --cores 2
 results: results
 name: accuracy
