@@ -27,6 +27,7 @@ __all__ = [
     "MIN_GAP",
     "PROVE",
     "power_criterion",
+    "best_wired",
     "condition_designs",
     "pick_design",
     "prove_design",
@@ -47,6 +48,14 @@ def pick_design(rows, design: str, wiring: str | None = None, segments: int | No
             if segments is None or r.get("requested_segments") == segments:
                 return r
     return None
+
+
+def best_wired(rows, segments: int | None = None):
+    """The segmented design of largest one-way power (at its own best load) on one load,
+    parallel or series (:func:`pick_design` of each), of requested ``segments`` when
+    given; the first of the two on a tie; None when there is neither."""
+    wired = [pick_design(rows, "segmented", w, segments) for w in ("parallel", "series")]
+    return max((w for w in wired if w), key=lambda r: r["power_W"], default=None)
 
 
 def power_criterion(x, amplitude_pairs: np.ndarray) -> tuple[int, int]:

@@ -24,7 +24,9 @@ caller's ``run`` gets it, or None for the condition's own limit cycle). The sear
 when ``runs`` are spent and says in which step.
 
 (The workflow's search then runs the one-way best segmented design on its own loads,
-every load scaled by one factor searched the same way: ``segment_runs``.)
+every load scaled by one factor searched the same way: ``segment_runs``; and the one-way
+best single-load wiring, series or parallel, its one load scaled the same way:
+``wired_runs``.)
 
 Then the energy balance of :mod:`acc.two_way_power` is fitted to the load step's runs
 (one range, loads of different in-phase share) and checked against the runs it was not
@@ -138,18 +140,18 @@ class SearchBudget:
     min_length: float = 0.01  # m, the shortest range a move may make
     #: runs of the segmented design's common load factor (0: the design is not run)
     segment_runs: int = 3
+    #: runs of the best single-load wired design's load factor (0: the design is not run)
+    wired_runs: int = 3
 
     def __post_init__(self):
         for name in ("runs", "candidates", "load_runs"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"{name}: a whole number >= 1, got {v!r}")
-        if (
-            isinstance(self.segment_runs, bool)
-            or not isinstance(self.segment_runs, int)
-            or (self.segment_runs < 0)
-        ):
-            raise ValueError(f"segment_runs: a whole number >= 0, got {self.segment_runs!r}")
+        for name in ("segment_runs", "wired_runs"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                raise ValueError(f"{name}: a whole number >= 0, got {v!r}")
         as_positive(self.separation, "separation")
         as_positive(self.min_length, "min_length")
         if not self.load_span > 1.0:

@@ -2,7 +2,8 @@
 searched condition (design, two-way and one-way power, settled, tip, frequency, seconds,
 where it started), and one summary row a condition: its one-way optimum, its two-way
 optimum, the energy balance's error on the runs it was not fitted to, the segmented
-design and the study's robust design two-way, and the runs' cost.
+design, the best single-load wired design and the study's robust design two-way, and
+the runs' cost.
 
     python -m benchmarks.two_way_search results/flag --out benchmarks/measured/two_way_search_flag
 """
@@ -23,6 +24,8 @@ def summary_row(d: dict, rob: dict | None = None) -> dict:
     rob = rob or {}
     seg = d.get("segmented") or {}
     seg_best = seg.get("best") or {}
+    wired = d.get("wired") or {}
+    wired_best = wired.get("best") or {}
     return {
         "condition": d["condition"], "runs": len(d["runs"]), "stopped": d.get("stopped"),
         "one_way_x1_m": one.get("x1_m"), "one_way_x2_m": one.get("x2_m"),
@@ -41,6 +44,12 @@ def summary_row(d: dict, rob: dict | None = None) -> dict:
         "segmented_load_factor": seg_best.get("load_factor"),
         "segmented_gain_over_single_percent": seg.get("gain_over_single_percent"),
         "segment_runs": len(seg.get("runs", [])),
+        "wired_wiring": (wired.get("design") or {}).get("wiring"),
+        "wired_one_way_W": (wired.get("design") or {}).get("power_W"),
+        "wired_two_way_W": wired_best.get("two_way_power_W"),
+        "wired_load_factor": wired_best.get("load_factor"),
+        "wired_gain_over_single_percent": wired.get("gain_over_single_percent"),
+        "wired_runs": len(wired.get("runs", [])),
         "robust_x1_m": rob.get("x1_m"), "robust_x2_m": rob.get("x2_m"),
         "robust_R_Ohm": rob.get("R_Ohm"), "robust_two_way_W": rob.get("power_W"),
         "robust_one_way_W": rob.get("one_way_W"), "robust_settled": rob.get("steady"),
@@ -63,6 +72,8 @@ def main(argv=None) -> int:
     rows = [{"condition": d["condition"], **r} for d in searches for r in d["runs"]]
     rows += [{"condition": d["condition"], "name": s["name"], "stage": "segmented", **s}
              for d in searches for s in (d.get("segmented") or {}).get("runs", [])]  # fmt: skip
+    rows += [{"condition": d["condition"], "name": s["name"], "stage": "wired", **s}
+             for d in searches for s in (d.get("wired") or {}).get("runs", [])]  # fmt: skip
     summaries = [summary_row(d, r) for d, r in zip(searches, robusts, strict=True)]
     write_rows(args.out, rows, study=rel(args.study), commit=commit(args.study),
                conditions=summaries)  # fmt: skip

@@ -66,7 +66,10 @@ studies: [tip, length]
 confirm: [v15p0_r20p0]
 # the two-way power optimum (range and load with the circuit acting back on the flutter;
 # acc.two_way_search): one condition of each flutter branch, a budget of coupled runs a
-# condition, each warm-started from the nearest finished run's limit cycle
+# condition, each warm-started from the nearest finished run's limit cycle; then the
+# one-way best 3 segments on their own loads (segment_runs, default 3) and the one-way
+# best single-load wiring, series or parallel (wired_runs, default 3; 0: not run), each
+# with its loads scaled by one factor searched in log
 two_way_search:
   conditions: [v15p0_r20p0, v12p1_r18p7]
   runs: 8

@@ -154,7 +154,9 @@ def test_a_flutter_that_dies_everywhere_ends_the_search_with_no_best(field):
 
 @pytest.mark.parametrize(("name", "value"), [("runs", 0), ("load_span", 1.0),
                                              ("load_rtol", 1.0), ("steps", ()),
-                                             ("load_factors", (1.2,))])  # fmt: skip
+                                             ("load_factors", (1.2,)), ("segment_runs", -1),
+                                             ("wired_runs", -1), ("wired_runs", 1.5),
+                                             ("wired_runs", True)])  # fmt: skip
 def test_a_bad_budget_names_its_field(name, value):
     with pytest.raises(ValueError, match=name):
         SearchBudget(**{name: value})

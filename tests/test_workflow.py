@@ -214,6 +214,7 @@ def test_slurm_profile_dry_run(tmp_path):
         ({"levels": {"slow": "ultra"}}, "ultra"),
         ({"two_way_search": {"conditions": ["nowhere"]}}, "nowhere"),
         ({"two_way_search": {"runs": 0}}, "runs"),
+        ({"two_way_search": {"wired_runs": -1}}, "wired_runs"),
         ({"two_way_search": {"stepz": [0.01]}}, "stepz"),
     ],
 )

@@ -1,7 +1,8 @@
 # The two-way power optimum of the conditions the config names (two_way_search:): range
 # and load searched on coupled runs, each warm-started from the nearest finished run's
 # limit cycle; the energy balance fitted on the search's load step beside it; then the
-# one-way best segmented design (3 segments on their own loads) two-way, its loads scaled.
+# one-way best segmented design (3 segments on their own loads) and the one-way best
+# single-load wiring (3 segments in series or parallel on one load) two-way, loads scaled.
 
 
 rule two_way_search:
@@ -16,7 +17,8 @@ rule two_way_search:
     params:
         budget=lambda wildcards: search_budget(),
         warm_periods=config["warm_periods"],
-        # the segmented design run two-way: the one-way best of this many own-load segments
+        # the segmented and wired designs run two-way: the one-way best of this many
+        # segments on their own loads, and on one load (series or parallel)
         segments=3,
     log:
         f"logs/{NAME}/{{condition}}/two_way_search.log",

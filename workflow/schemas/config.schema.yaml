@@ -120,6 +120,7 @@ properties:
         minItems: 1
       min_length: {type: number, exclusiveMinimum: 0, description: "m, the shortest range a move may make"}
       segment_runs: {type: integer, minimum: 0, description: "runs of the one-way best 3-segment design on its own loads, two-way (every load scaled by one factor, Brent in log); 0: none"}
+      wired_runs: {type: integer, minimum: 0, description: "runs of the one-way best single-load wiring (series or parallel, 3 segments on one load), two-way (its load scaled by one factor, Brent in log); 0: none"}
     default: {}
   levels:
     type: object

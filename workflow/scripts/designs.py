@@ -63,8 +63,8 @@ ONE_WAY, TWO_WAY = "one-way (upper estimate)", "two-way (measured)"
 def two_way_rows(search: dict) -> list[dict]:
     """A condition's two-way search (its search.json, with its robust.json under
     ``robust``) as design rows: the best design it ran, the study's robust design run two-way
-    here, the segmented design at its best load factor, and the one-way power optimum's
-    range at its best two-way load."""
+    here, the segmented design and the best single-load wired design each at its best load
+    factor, and the one-way power optimum's range at its best two-way load."""
     best, one = search.get("best"), search.get("one_way_optimum")
     if best is None:
         return []
@@ -83,13 +83,16 @@ def two_way_rows(search: dict) -> list[dict]:
                      "x1_m": [robust["x1_m"]], "x2_m": [robust["x2_m"]],
                      "R_Ohm": [robust["R_Ohm"]],
                      "loss_percent": robust["loss_percent"]})  # fmt: skip
-    seg = search.get("segmented") or {}
-    if seg.get("best"):  # the one-way best segments, run two-way at their best load factor
-        d, top = seg["design"], seg["best"]
-        rows.append({**row("segmented, two-way", {**best, **top}), "segments": d["segments"],
-                     "wiring": d["wiring"], "x1_m": d["x1_m"], "x2_m": d["x2_m"],
-                     "polarity": d["polarity"], "R_Ohm": top["R_Ohm"],
-                     "gain_over_single_percent": seg["gain_over_single_percent"]})  # fmt: skip
+    # the one-way best segments on their own loads and the one-way best single-load
+    # wiring, each run two-way at its best load factor
+    for key, design in (("segmented", "segmented, two-way"), ("wired", "wired, two-way")):
+        seg = search.get(key) or {}
+        if seg.get("best"):
+            d, top = seg["design"], seg["best"]
+            rows.append({**row(design, {**best, **top}), "segments": d["segments"],
+                         "wiring": d["wiring"], "x1_m": d["x1_m"], "x2_m": d["x2_m"],
+                         "polarity": d["polarity"], "R_Ohm": top["R_Ohm"],
+                         "gain_over_single_percent": seg["gain_over_single_percent"]})  # fmt: skip
     same = [r for r in search["runs"] if (r["x1_m"], r["x2_m"]) == (one["x1_m"], one["x2_m"])]
     if same:
         rows.append(row("power optimum, two-way", max(same, key=lambda r: r["two_way_power_W"])))

@@ -19,7 +19,7 @@ from accuracy_text import (  # beside this script: its folder is on the path
     with_error,
 )
 
-from acc.designs import pick_design
+from acc.designs import best_wired, pick_design
 from peh_io import RunFolder, read_benchmark, read_csv, write_bytes, write_text
 
 
@@ -249,8 +249,7 @@ def design_section(study_dir, name, conditions):
         pc = pick_design(rows, "power criterion")
         tip = pick_design(rows, "ACC tip study")
         sep = pick_design(rows, "segmented", "separate", 3)
-        wired = [pick_design(rows, "segmented", w, 3) for w in ("parallel", "series")]
-        best_w = max((w for w in wired if w), key=lambda r: r["power_W"], default=None)
+        best_w = best_wired(rows, 3)
         gap = (100.0 * (1 - best_w["power_W"] / best_w["upper_bound_W"])) if best_w else None
         same = pc and pc["x1_m"] == po["x1_m"] and pc["x2_m"] == po["x2_m"]
         tip_own = 100 * tip["power_at_own_best_load_W"] / po["power_W"] if tip else None
@@ -345,8 +344,10 @@ def two_way_section(study_dir, conditions):
                   f"below the condition's own two-way optimum "
                   f"({fmt(rob['own_two_way_optimum_W'], '.3g')} W).", ""]  # fmt: skip
     for c, d in found.items():
-        seg = d.get("segmented")
-        if seg:
+        for key in ("segmented", "wired"):
+            seg = d.get(key)
+            if not seg:
+                continue
             ends = ", ".join(rng(a, b) for a, b in zip(seg["design"]["x1_m"], seg["design"]["x2_m"],
                                                        strict=True))  # fmt: skip
             top = seg["best"]
@@ -355,7 +356,11 @@ def two_way_section(study_dir, conditions):
                     f"x{top['load_factor']:.3g} ({fmt(top['one_way_W'], '.3g')} W one-way), "
                     f"{seg['gain_over_single_percent']:+.0f} % against the one range's "
                     f"{fmt(seg['single_two_way_W'], '.3g')} W two-way")  # fmt: skip
-            L += [f"`{c}`: the one-way best 3 segments on their own loads ({ends}, "
+            what = (f"{seg['design']['segments']} segments on their own loads"
+                    if key == "segmented" else
+                    f"single-load wiring ({seg['design']['wiring']}, "
+                    f"{seg['design']['segments']} segments on one load)")  # fmt: skip
+            L += [f"`{c}`: the one-way best {what} ({ends}, "
                   f"{fmt(seg['design']['power_W'], '.3g')} W one-way, "
                   f"{seg['design']['gain_over_single_percent']:+.0f} % one-way): {said}; "
                   f"{len(seg['runs'])} runs, {seg['stopped']}.", ""]  # fmt: skip

@@ -7,9 +7,15 @@ run's limit cycle (the condition's own for the first), in ``two_way_search/runNN
 rerun of the job finds its finished runs there and does not run them again (the search is
 deterministic: it asks for the same designs in the same order).
 
+After the search, from its best run's limit cycle: the condition's one-way best
+segmented design on its own loads (``segNN/``) and its one-way best single-load wiring,
+series or parallel (``wireNN/``), each with its loads scaled by one factor searched by
+Brent's method in log (``segment_runs``, ``wired_runs``).
+
 Writes ``search.json`` (the short list, every run, the best design, where the search
 stopped, the energy balance fitted on the load step's runs with its error on the others
-and its own optimum, the wall time) and ``search.csv`` (one row a run).
+and its own optimum, the segmented and the wired design's runs under ``segmented`` and
+``wired``, the wall time) and ``search.csv`` (one row a search run).
 """
 
 import json
@@ -22,7 +28,7 @@ from typing import TextIO
 
 import numpy as np
 
-from acc.designs import pick_design
+from acc.designs import best_wired, pick_design
 from acc.load_search import best_load
 from acc.record import load_record
 from acc.two_way_search import (
@@ -33,6 +39,7 @@ from acc.two_way_search import (
     model_optimum,
     search_two_way,
 )
+from acc.wiring import design_power
 from peh_io import RunFolder, read_csv, write_csv, write_json
 from peh_signals import lco_period, steady_metrics
 
@@ -68,28 +75,37 @@ def outcome_of(run_dir: Path) -> TwoWayOutcome:
     return TwoWayOutcome(power, steady, float(0.5 * np.ptp(tip[last])), 1.0 / T)
 
 
-def circuit_sets(electrodes) -> list[str]:
+def circuit_sets(electrodes, wiring: str = "separate") -> list[str]:
     """The ``--set`` overrides of a design: ``[(x1, x2, R, polarity)]``, the first the
-    circuit's own electrode, the others its segments, each on its own load."""
+    circuit's own electrode, the others its segments, each on its own load (``wiring``
+    separate) or all on the first's one load (parallel, series: the others' ``R`` unused,
+    the first's polarity taken as +1). One electrode, wired or not, is one electrode."""
     (x1, x2, R, _), *rest = electrodes
     sets = [f"circuit.electrode=[{x1!r}, {x2!r}]", f"circuit.resistance={R!r}"]
-    segments = [{"electrode": [a, b], "resistance": r, "polarity": int(s)}
-                for a, b, r, s in rest]  # fmt: skip
-    return [*sets, f"circuit.segments={json.dumps(segments)}"]
+    if wiring == "separate":
+        segments = [{"electrode": [a, b], "resistance": r, "polarity": int(s)}
+                    for a, b, r, s in rest]  # fmt: skip
+        return [*sets, f"circuit.segments={json.dumps(segments)}"]
+    segments = [{"electrode": [a, b], "polarity": int(s)} for a, b, _, s in rest]
+    return [*sets, f"circuit.segments={json.dumps(segments)}",
+            f"circuit.wiring={wiring if rest else 'separate'}"]  # fmt: skip
 
 
-def _same_design(run_dir: Path, electrodes) -> bool:
-    """The folder holds an ended two-way run of this design (a rerun of the job)."""
+def _same_design(run_dir: Path, electrodes, wiring: str = "separate") -> bool:
+    """The folder holds an ended two-way run of this design, so wired (a rerun of the
+    job; a wired segment's load is the circuit's one)."""
     run = RunFolder(run_dir)
     try:
         circuit = json.loads(run.scene.read_text())["circuit"]
     except (FileNotFoundError, KeyError):
         return False
-    ran = [(*circuit["electrode"], circuit["resistance"], 1)]
-    ran += [(*g["electrode"], g["resistance"], g.get("polarity", 1))
+    R = circuit["resistance"]
+    ran = [(*circuit["electrode"], R, 1)]
+    ran += [(*g["electrode"], g.get("resistance") or R, g.get("polarity", 1))
             for g in circuit.get("segments") or []]  # fmt: skip
+    wired = wiring if len(electrodes) > 1 else "separate"
     return (run.summary.exists() and circuit.get("coupling") == "two_way"
-            and len(ran) == len(electrodes)
+            and circuit.get("wiring", "separate") == wired and len(ran) == len(electrodes)
             and np.allclose(np.array(ran, dtype=float), np.array(electrodes, dtype=float),
                             rtol=1e-9, atol=1e-12))  # fmt: skip
 
@@ -111,15 +127,15 @@ class DesignRuns:
         self.log.write(line + "\n")
         self.log.flush()
 
-    def run(self, name: str, electrodes, start: Path) -> TwoWayOutcome:
+    def run(self, name: str, electrodes, start: Path, wiring: str = "separate") -> TwoWayOutcome:
         run_dir = self.out_dir / name
-        if _same_design(run_dir, electrodes):
+        if _same_design(run_dir, electrodes, wiring):
             self.say(f"{name}: ended earlier, read from {run_dir}")
             return outcome_of(run_dir)
         end = json.loads(RunFolder(start).summary.read_text())["end_time"]
         end += self.warm_periods * self.period
         sets = [
-            *circuit_sets(electrodes), "circuit.coupling=two_way", f"time.end={end!r}",
+            *circuit_sets(electrodes, wiring), "circuit.coupling=two_way", f"time.end={end!r}",
             # the run ends when its own voltage settles: no ranking is made on it
             "time.settle.studies=[]",
         ]  # fmt: skip
@@ -131,7 +147,7 @@ class DesignRuns:
         self.say(" ".join(cmd))
         rc = subprocess.call(cmd, stdout=self.log, stderr=subprocess.STDOUT)
         if rc != 0:
-            sys.exit(f"{self.condition} {name} {electrodes} failed (exit {rc}); "
+            sys.exit(f"{self.condition} {name} {wiring} {electrodes} failed (exit {rc}); "
                      f"see {self.log.name}")  # fmt: skip
         return outcome_of(run_dir)
 
@@ -185,13 +201,11 @@ def main(sm) -> None:
         "model": model_record(field, found),
     }
     designs = json.loads(Path(sm.input.designs).read_text()).get("designs") or []
-    segmented = pick_design(designs, "segmented", "separate", sm.params.segments)
-    if best is not None and segmented is not None and budget.segment_runs:
-        record["segmented"] = segmented_record(
-            field, segmented, best, budget, run_design, out_dir, say
-        )
+    record.update(design_records(field, designs, sm.params.segments, best, budget, run_design,
+                                 out_dir, say))  # fmt: skip
     seconds = [r["seconds"] for r in rows]
-    seconds += [r["seconds"] for r in (record.get("segmented") or {}).get("runs", [])]
+    for k in ("segmented", "wired"):
+        seconds += [r["seconds"] for r in (record.get(k) or {}).get("runs", [])]
     record.update(run_seconds=round(sum(seconds), 1), wall_s=round(time.perf_counter() - tic, 1))
     write_csv(sm.output.table, rows)
     write_json(sm.output.search, record)
@@ -207,39 +221,98 @@ def _seconds(run_dir: Path) -> float:
     return round(json.loads(RunFolder(run_dir).summary.read_text()).get("seconds", 0.0), 1)
 
 
-def segmented_record(field, design, best, budget, run_design, out_dir, say) -> dict:
-    """The one-way best segmented design on its own loads, run two-way with every load
-    scaled by one factor, searched by Brent's method in log q from the factor the
-    single range's search found (its two-way best load over its one-way best), each run
-    warm-started from the search's best run."""
-    ends = list(zip(design["x1_m"], design["x2_m"], design["R_Ohm"], design["polarity"],
-                    strict=True))  # fmt: skip
+def design_electrodes(design) -> list[tuple[float, float, float, int]]:
+    """A design row's electrodes ``[(x1, x2, R, polarity)]`` (a wired design's one load on
+    each), every polarity flipped with the first's so that the first is +1 (the circuit's
+    own electrode): a sign of the load's voltage, no change of power."""
+    n = len(design["x1_m"])
+    loads = design["R_Ohm"] if len(design["R_Ohm"]) == n else [design["R_Ohm"][0]] * n
+    sign = int(design["polarity"][0])
+    ends = zip(design["x1_m"], design["x2_m"], loads, design["polarity"], strict=True)
+    return [(float(a), float(b), float(r), sign * int(s)) for a, b, r, s in ends]
+
+
+def one_way_power(field, electrodes, wiring: str = "separate") -> float:
+    """A design's one-way power (W) on its loads: every electrode's own (separate), or
+    the wiring's one source on the first's load (:func:`acc.wiring.design_power`)."""
+    if wiring == "separate" or len(electrodes) == 1:
+        return sum(float(field.power(a, b, r)) for a, b, r, _ in electrodes)
+    i, j = (np.array([field.station(e[k]) for e in electrodes]) for k in (0, 1))
+    s = np.array([e[3] for e in electrodes])
+    P, _ = design_power(field.spec, field.x, field.c, field.theta, i, j, s, wiring,
+                        electrodes[0][2])  # fmt: skip
+    return float(P)
+
+
+def load_factor_record(field, design, best, budget, run_design, out_dir, say, *, wiring,
+                       prefix, label, max_runs) -> dict:  # fmt: skip
+    """A design run two-way with every load scaled by one factor, searched by Brent's
+    method in log q from the factor the single range's search found (its two-way best
+    load over its one-way best), within ``max_runs`` runs named ``prefix00``, ... and
+    each warm-started from the search's best run."""
+    ends = design_electrodes(design)
     own, _ = field.best_load(best.x1_m, best.x2_m)
     q0 = best.R_Ohm / own
     runs = []
 
     def power_of(q):
-        name = f"seg{len(runs):02d}"
+        name = f"{prefix}{len(runs):02d}"
         electrodes = [(a, b, q * r, s) for a, b, r, s in ends]
-        outcome = run_design(name, electrodes, out_dir / best.name)
-        one_way = sum(float(field.power(a, b, r)) for a, b, r, _ in electrodes)
-        runs.append({"name": name, "load_factor": q, "R_Ohm": [e[2] for e in electrodes],
-                     "one_way_W": one_way, **outcome.row(),
-                     "seconds": _seconds(out_dir / name)})  # fmt: skip
-        say(f"{name} segmented, loads x{q:.3g}: {outcome.power_W:.4g} W two-way "
+        outcome = run_design(name, electrodes, out_dir / best.name, wiring=wiring)
+        one_way = one_way_power(field, electrodes, wiring)
+        loads = [e[2] for e in electrodes] if wiring == "separate" else [electrodes[0][2]]
+        runs.append({"name": name, "load_factor": q, "R_Ohm": loads, "one_way_W": one_way,
+                     **outcome.row(), "seconds": _seconds(out_dir / name)})  # fmt: skip
+        say(f"{name} {label}, loads x{q:.3g}: {outcome.power_W:.4g} W two-way "
             f"({one_way:.4g} W one-way)")  # fmt: skip
         return outcome.power_W
 
     found = best_load(power_of, q0 / budget.load_span, q0 * budget.load_span,
-                      rtol=budget.load_rtol, max_evaluations=budget.segment_runs)  # fmt: skip
+                      rtol=budget.load_rtol, max_evaluations=max_runs)  # fmt: skip
     top = max(runs, key=lambda r: r["two_way_power_W"])
     single = best.outcome.power_W
     return {
         "design": design, "runs": runs, "best": top if top["two_way_power_W"] > 0 else None,
         "single_two_way_W": single,
         "gain_over_single_percent": 100.0 * (top["two_way_power_W"] / single - 1.0),
-        "stopped": "done" if found.converged else f"runs spent ({budget.segment_runs})",
+        "stopped": "done" if found.converged else f"runs spent ({max_runs})",
     }  # fmt: skip
+
+
+def segmented_record(field, design, best, budget, run_design, out_dir, say) -> dict:
+    """The one-way best segmented design on its own loads, run two-way with every load
+    scaled by one factor (:func:`load_factor_record`, ``segment_runs``)."""
+    return load_factor_record(field, design, best, budget, run_design, out_dir, say,
+                              wiring="separate", prefix="seg", label="segmented",
+                              max_runs=budget.segment_runs)  # fmt: skip
+
+
+def wired_record(field, design, best, budget, run_design, out_dir, say) -> dict:
+    """The one-way best single-load wired design (series or parallel,
+    :func:`acc.designs.best_wired`), run two-way with its one load scaled by one factor
+    (:func:`load_factor_record`, ``wired_runs``)."""
+    return load_factor_record(field, design, best, budget, run_design, out_dir, say,
+                              wiring=design["wiring"], prefix="wire",
+                              label=f"{design['wiring']}-wired",
+                              max_runs=budget.wired_runs)  # fmt: skip
+
+
+def design_records(field, designs, segments, best, budget, run_design, out_dir, say) -> dict:
+    """The condition's one-way best designs of ``segments`` segments (its designs.json
+    rows) run two-way from the search's ``best`` run: ``segmented`` (on their own loads,
+    :func:`segmented_record`) and ``wired`` (on one load, :func:`wired_record`), each
+    where the design exists, its budget is not 0 and a search run still flutters."""
+    out = {}
+    if best is None:
+        return out
+    segmented = pick_design(designs, "segmented", "separate", segments)
+    if segmented is not None and budget.segment_runs:
+        out["segmented"] = segmented_record(field, segmented, best, budget, run_design,
+                                            out_dir, say)  # fmt: skip
+    wired = best_wired(designs, segments)
+    if wired is not None and budget.wired_runs:
+        out["wired"] = wired_record(field, wired, best, budget, run_design, out_dir, say)
+    return out
 
 
 def model_record(field, found) -> dict | None:
