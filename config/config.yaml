@@ -69,8 +69,11 @@ confirm: [v15p0_r20p0]
 # condition, each warm-started from the nearest finished run's limit cycle; then the
 # one-way best 3 segments on their own loads (segment_runs, default 3) and the one-way
 # best single-load wiring, series or parallel (wired_runs, default 3; 0: not run), each
-# with its loads scaled by one factor searched in log
+# with its loads scaled by one factor searched in log. The wired design only in the paper
+# study: 3 more runs a searched condition on the default study's critical path
 two_way_search:
   conditions: [v15p0_r20p0, v12p1_r18p7]
   runs: 8
+  segment_runs: 3
+  wired_runs: 0
 warm_periods: 12

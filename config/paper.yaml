@@ -18,3 +18,5 @@ two_way_search:
   conditions: [v10p3_r17p5, v11p5_r18p3, v12p1_r18p7, v15p0_r20p0, v10p8_r21p2, v11p0_r19p5,
                v12p8_r17p2, v13p4_r20p6, v14p2_r18p0, v15p6_r21p5, v16p3_r19p0, v16p8_r17p8]
   runs: 8
+  segment_runs: 3
+  wired_runs: 3

@@ -19,8 +19,9 @@ written here:
   per simulated period (``benchmarks/measured/accuracy_runs.json``, or
   ``--accuracy-runs``: each level's run from rest at its own step) and by that step over
   the study's step;
-- ``two_way_search``: its budget's runs (``two_way_search: runs``), one after another,
-  each at the seconds of the condition's range runs (warm starts of the same kind);
+- ``two_way_search``: its budgets' runs (``runs``, ``segment_runs``, ``wired_runs``), one
+  after another, each at the seconds of the condition's range runs (warm starts of the
+  same kind);
 - ``acc_rank``, ``designs``, ``robust``: their measured times (the same record, or the
   figures below with their source; ``robust``, one job over all conditions, its share);
 - every other rule (scene checks, figures, tables, the report): seconds; the estimate
@@ -153,9 +154,12 @@ def copied_share(range_name: str | None, runs: list[dict]) -> tuple[float, float
 
 
 def search_runs(config: dict) -> int:
-    """The coupled runs a two-way search job spends (its budget: the config's, else
+    """The coupled runs a two-way search job spends at most: the search's, then the
+    segmented and the wired design's (each budget the config's, else
     :class:`acc.two_way_search.SearchBudget`'s default)."""
-    return int((config.get("two_way_search") or {}).get("runs", SearchBudget().runs))
+    given, default = config.get("two_way_search") or {}, SearchBudget()
+    return sum(int(given.get(k, getattr(default, k)))
+               for k in ("runs", "segment_runs", "wired_runs"))  # fmt: skip
 
 
 def job_costs(
