@@ -96,6 +96,8 @@ def test_the_paper_study_is_the_default_study_with_every_range_two_way():
     assert (paper.pop("name"), default.pop("name")) == ("paper", "flag")
     searched = paper.pop("two_way_search")
     assert sorted(searched.pop("conditions")) == sorted(paper["conditions"])
+    # the wired design's runs only in the paper study (off the default's critical path)
+    assert (searched.pop("wired_runs"), default["two_way_search"].pop("wired_runs")) == (3, 0)
     assert default.pop("two_way_search") == {"conditions": ["v15p0_r20p0", "v12p1_r18p7"],
                                              **searched}  # fmt: skip
     assert paper == default
