@@ -48,3 +48,14 @@ def smoke_study(tmp_path_factory):
     run = snakemake("--configfile", str(path), "--cores", "2", cwd=work)
     assert run.returncode == 0, run.stderr[-3000:]
     return work, path
+
+
+@pytest.fixture(scope="session")
+def library():
+    """Our OpenFOAM library (openfoam_cases.foam_lib), built by .ci/setup: its path."""
+    from openfoam_cases.foam_lib import find_library
+
+    path = find_library()
+    if path is None:
+        pytest.fail("our OpenFOAM library is not built: python -m openfoam_cases build-library")
+    return path

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from openfoam_cases import build_case
-from openfoam_cases.foam_lib import TYPES, check_library, find_library
+from openfoam_cases.foam_lib import TYPES, check_library
 from openfoam_cases.level_map import move_mesh_to
 from openfoam_cases.mesh_quality import mesh_at
 from openfoam_cases.prescribed import TravellingWave, centre_line
@@ -17,14 +17,6 @@ pytestmark = [
     pytest.mark.openfoam,
     pytest.mark.skipif(shutil.which("moveDynamicMesh") is None, reason="OpenFOAM not on PATH"),
 ]
-
-
-@pytest.fixture(scope="module")
-def library():
-    path = find_library()
-    if path is None:
-        pytest.fail("our OpenFOAM library is not built: python -m openfoam_cases build-library")
-    return path
 
 
 def test_the_library_links_and_defines_its_types(library):

@@ -23,7 +23,6 @@ from foamlib import FoamCase, FoamFieldFile, FoamFile
 from openfoam_cases import have_openfoam
 from openfoam_cases.case_setup import write_dict
 from openfoam_cases.foam import foamlib_runs, run_utility
-from openfoam_cases.foam_lib import find_library
 
 pytestmark = [
     pytest.mark.openfoam,
@@ -34,14 +33,6 @@ TEMPLATES = Path(__file__).resolve().parents[1] / "openfoam_cases/templates"
 NU = 0.01  # m^2/s, templates/constant/transportProperties
 H = 1.0  # m, the channel's height
 WALLS = ("bottom", "top")
-
-
-@pytest.fixture(scope="module")
-def library():
-    path = find_library()
-    if path is None:
-        pytest.fail("our OpenFOAM library is not built: python -m openfoam_cases build-library")
-    return path
 
 
 def _block_mesh(cells_y: int, growth: float, height: float) -> dict:
