@@ -422,6 +422,8 @@ def main():
         + (f" Failed or missing: {', '.join(failed)}." if failed else ""),
         "",
     ]
+    # each branch's expected voltage errors at the study's level, for every study's table
+    errors = level_voltage_errors(accuracy or [], args.level) if args.level else {}
     for study in args.studies:
         path = study_dir / f"summary_{study}.csv"
         rows = read_csv(path) if path.exists() else None
@@ -439,7 +441,6 @@ def main():
             L += ["(no summary: no condition finished; see the failures below)", ""]
         else:
             two = any(r.get("acc_two_way_V") for r in rows)
-            errors = level_voltage_errors(accuracy or [], args.level) if args.level else {}
             head = [
                 "condition",
                 "f (Hz)",
