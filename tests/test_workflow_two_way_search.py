@@ -321,3 +321,33 @@ def test_a_parallel_wiring_of_touching_segments_is_their_one_range_one_way(field
     assert one_way_power(field, electrodes, "parallel") == pytest.approx(
         float(field.power(X[10], X[30], 500.0)), rel=1e-9
     )
+
+
+def test_a_wiring_that_is_one_electrode_spends_no_run_and_says_why(field, tmp_path, monkeypatch):
+    """Where no split pays one-way the best single-load wiring is one electrode (the
+    single range's own design, which the search runs): no run is spent on it, and the
+    report says so rather than that its flutter died."""
+    from acc.two_way_search import SearchBudget
+    from workflow.scripts.designs import two_way_rows
+    from workflow.scripts.two_way_search import design_records
+
+    monkeypatch.syspath_prepend(str(Path(__file__).parents[1] / "workflow/scripts"))
+    two_way_section = importlib.import_module("workflow.scripts.report_md").two_way_section
+    one = {**DESIGNS[1], "segments": 1, "x1_m": [0.4], "x2_m": [0.65], "polarity": [1],
+           "gain_over_single_percent": 0.0}  # fmt: skip
+    best, runs = search_best(field), FakeRuns(tmp_path)
+    got = design_records(field, [DESIGNS[0], one], 3, best, SearchBudget(segment_runs=0),
+                         runs, tmp_path, lambda line: None)  # fmt: skip
+    assert got["wired"]["one_electrode"] and got["wired"]["runs"] == [] and not runs.calls
+    search = {"condition": "c", "runs": [best.row()], "best": best.row(), "stopped": "done",
+              "run_seconds": 60.0, "model": None,
+              "one_way_optimum": {"x1_m": 0.4, "x2_m": 0.65, "R_Ohm": 1.0, "one_way_W": 1.0},
+              "wired": got["wired"]}  # fmt: skip
+    assert [r["design"] for r in two_way_rows(search)] == ["two-way optimum",
+                                                           "power optimum, two-way"]
+    found = tmp_path / "study/c/two_way_search"
+    found.mkdir(parents=True)
+    (found / "search.json").write_text(json.dumps(search))
+    text = "\n".join(two_way_section(tmp_path / "study", ["c"]))
+    line = next(ln for ln in text.splitlines() if "single-load wiring" in ln)
+    assert "is one electrode ([0.400, 0.650])" in line and "died" not in line

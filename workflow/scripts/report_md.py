@@ -348,6 +348,11 @@ def two_way_section(study_dir, conditions):
             seg = d.get(key)
             if not seg:
                 continue
+            if seg.get("one_electrode"):
+                L += [f"`{c}`: the one-way best single-load wiring is one electrode "
+                      f"({rng(seg['design']['x1_m'][0], seg['design']['x2_m'][0])}): no split "
+                      f"of it pays one-way, so the search's own runs cover it.", ""]  # fmt: skip
+                continue
             ends = ", ".join(rng(a, b) for a, b in zip(seg["design"]["x1_m"], seg["design"]["x2_m"],
                                                        strict=True))  # fmt: skip
             top = seg["best"]
