@@ -343,8 +343,10 @@ def test_a_wiring_that_is_one_electrode_spends_no_run_and_says_why(field, tmp_pa
               "run_seconds": 60.0, "model": None,
               "one_way_optimum": {"x1_m": 0.4, "x2_m": 0.65, "R_Ohm": 1.0, "one_way_W": 1.0},
               "wired": got["wired"]}  # fmt: skip
-    assert [r["design"] for r in two_way_rows(search)] == ["two-way optimum",
-                                                           "power optimum, two-way"]
+    assert [r["design"] for r in two_way_rows(search)] == [
+        "two-way optimum",
+        "power optimum, two-way",
+    ]
     found = tmp_path / "study/c/two_way_search"
     found.mkdir(parents=True)
     (found / "search.json").write_text(json.dumps(search))

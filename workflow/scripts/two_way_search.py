@@ -313,8 +313,13 @@ def design_records(field, designs, segments, best, budget, run_design, out_dir, 
     if wired is not None and wired["segments"] == 1:
         # no split pays one-way: the best wiring is one electrode on one load, a design the
         # single range's search itself runs, so no run is spent on it
-        out["wired"] = {"design": wired, "runs": [], "best": None, "one_electrode": True,
-                        "stopped": "one electrode: the single range's search covers it"}
+        out["wired"] = {
+            "design": wired,
+            "runs": [],
+            "best": None,
+            "one_electrode": True,
+            "stopped": "one electrode: the single range's search covers it",
+        }
     elif wired is not None and budget.wired_runs:
         out["wired"] = wired_record(field, wired, best, budget, run_design, out_dir, say)
     return out
