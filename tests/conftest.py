@@ -7,6 +7,7 @@ import pytest
 import yaml
 
 from peh_scene import parse_scene
+from peh_scene.model import Beam
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -32,15 +33,18 @@ def smoke_study(tmp_path_factory):
     """The smoke study (config/smoke.yaml) with a condition that does not flutter beside
     its own, both confirmed: run once for the end-to-end, no-flutter, rerun and report
     tests. The still condition is the smoke scene without its base excitation and a short
-    pulse."""
+    pulse, on layers four times as stiff: its period halved, so its motion dies out in
+    half the steps."""
     if shutil.which("pimpleFoam") is None:
         pytest.skip("no pimpleFoam")
     work = tmp_path_factory.mktemp("smoke")
     cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
     cfg["scene"] = str(ROOT / cfg["scene"])
+    layers = Beam().layers.model_dump()  # the scene's (default) layers, four times as stiff
+    stiff = {k: {**v, "E": 4.0 * v["E"]} for k, v in layers.items()}
     cfg["conditions"]["still"] = {
-        "loads.base_acceleration": None, "time.end": 8.0,
-        "loads.pulse": {"force": 0.05, "start": 0.0, "duration": 0.1},
+        "loads.base_acceleration": None, "time.end": 4.0, "beam.layers": stiff,
+        "loads.pulse": {"force": 0.2, "start": 0.0, "duration": 0.05},
     }  # fmt: skip
     cfg["confirm"] = ["slow", "still"]
     path = work / "smoke.yaml"

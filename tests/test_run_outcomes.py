@@ -40,7 +40,7 @@ def test_a_motion_that_dies_away_is_no_flutter(smoke_study):
     assert "ended: no flutter" in log
     summary = json.loads((work / "results/smoke/still/fsi/summary.json").read_text())
     assert summary["stopped"] == "no flutter"
-    assert summary["end_time"] < 6.0  # ended on the decay, not at time.end (8 s)
+    assert summary["end_time"] < 3.0  # ended on the decay, not at time.end (4 s)
     assert summary["outcome"]["kind"] == "decaying"
     status = _status(work / "results/smoke").splitlines()
     assert next(ln for ln in status if ln.startswith("still")).split()[1:3] == ["no", "flutter"]

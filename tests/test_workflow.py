@@ -498,12 +498,13 @@ def test_the_reduced_accuracy_study_runs_and_gives_the_coarse_levels_error(tmp_p
 def test_the_two_way_search_spends_its_budget_warm_and_reports_every_run(tmp_path):
     """The smoke study with its condition searched two-way on three runs: each run after
     the first starts from an earlier run's limit cycle, the report lists every run beside
-    its one-way estimate, and the job run again (as after an interruption) takes the
-    finished runs from their folders instead of running them again. About 3 minutes."""
+    its one-way estimate, the segmented and the wired designs run two-way from the best
+    run, and the job run again (as after an interruption) takes the finished runs from
+    their folders instead of running them again. About 4 minutes."""
     cfg = yaml.safe_load((ROOT / "config/smoke.yaml").read_text())
     cfg["scene"] = str(ROOT / cfg["scene"])
     cfg["two_way_search"] = {"conditions": ["slow"], "runs": 3, "load_runs": 2,
-                             "candidates": 2, "segment_runs": 1}  # fmt: skip
+                             "candidates": 2, "segment_runs": 1, "wired_runs": 1}  # fmt: skip
     path = tmp_path / "smoke.yaml"
     path.write_text(yaml.safe_dump(cfg))
     run = _snakemake("--configfile", str(path), "--cores", "2", cwd=tmp_path)
@@ -527,6 +528,15 @@ def test_the_two_way_search_spends_its_budget_warm_and_reports_every_run(tmp_pat
     assert 0.0 < seg["runs"][0]["two_way_power_W"] < seg["runs"][0]["one_way_W"]
     started = json.loads((found / "seg00/summary.json").read_text())["warm_start"]["source"]
     assert Path(started).name == best["name"]
+    wired = search["wired"]  # the one-way best single-load wiring, on its one load
+    assert [r["name"] for r in wired["runs"]] == ["wire00"] and wired["design"]["segments"] > 1
+    top = wired["runs"][0]
+    assert len(top["R_Ohm"]) == 1 and 0.0 < top["two_way_power_W"] < top["one_way_W"]
+    circuit = json.loads((found / "wire00/scene.json").read_text())["circuit"]
+    assert circuit["wiring"] == wired["design"]["wiring"] and circuit["coupling"] == "two_way"
+    assert len(circuit["segments"]) == wired["design"]["segments"] - 1
+    started = json.loads((found / "wire00/summary.json").read_text())["warm_start"]["source"]
+    assert Path(started).name == best["name"]
     report = (tmp_path / "results/report.md").read_text()
     assert "## Power designs two-way (measured)" in report
     assert sum(ln.startswith("| run0") for ln in report.splitlines()) == 3
@@ -534,7 +544,7 @@ def test_the_two_way_search_spends_its_budget_warm_and_reports_every_run(tmp_pat
     two = [r for r in designs if r["power"] == "two-way (measured)"]
     assert [r["design"] for r in two] == [
         "two-way optimum", "robust (worst case), two-way", "segmented, two-way",
-        "power optimum, two-way",
+        "wired, two-way", "power optimum, two-way",
     ]  # fmt: skip
     robust = json.loads((found / "robust.json").read_text())  # from the search's best run
     started = json.loads((found / "robust/summary.json").read_text())["warm_start"]["source"]
@@ -549,5 +559,5 @@ def test_the_two_way_search_spends_its_budget_warm_and_reports_every_run(tmp_pat
                        "two_way_search", cwd=tmp_path)  # fmt: skip
     assert again.returncode == 0, again.stderr[-3000:]
     log = (tmp_path / "logs/smoke/slow/two_way_search.log").read_text()
-    assert log.count("ended earlier, read from") == 4 and "beam_solver fsi" not in log
+    assert log.count("ended earlier, read from") == 5 and "beam_solver fsi" not in log
     assert json.loads((found / "search.json").read_text())["runs"] == runs
