@@ -666,6 +666,20 @@ def _search_line(c: dict, commit: str) -> str:
         seg += f" ({c['segment_runs']} runs)"
     else:
         seg = "the segments were not run"
+    if c.get("wired_one_electrode"):
+        wired = ("; the one-way best single-load wiring is one electrode (no split pays "
+                 "one-way), which the search's runs cover")  # fmt: skip
+    elif c.get("wired_two_way_W"):
+        wired = (f"; the one-way best single-load wiring ({c['wired_wiring']}, "
+                 f"{c['wired_segments']} segments on one load), {c['wired_one_way_W']:.1f} W "
+                 f"one-way, gave {c['wired_two_way_W']:.2f} W two-way at its load "
+                 f"x{c['wired_load_factor']:.2f}, {c['wired_gain_over_single_percent']:+.1f} % "
+                 f"against the one range two-way ({c['wired_runs']} runs)")  # fmt: skip
+    elif c.get("wired_runs"):
+        wired = (f"; the one-way best single-load wiring stopped the flutter at every load "
+                 f"tried ({c['wired_runs']} runs)")  # fmt: skip
+    else:
+        wired = ""
     model = (
         f"The energy balance fitted on the load step (Pc = {c['model_capacity_W']:.1f} W, sigma "
         f"= {c['model_stiffening']:.3f}) misses the other runs by at most "
@@ -688,7 +702,8 @@ def _search_line(c: dict, commit: str) -> str:
         f"({'settled' if c['two_way_settled'] else 'not settled'}; "
         f"{c['two_way_one_way_estimate_W']:.2f} W one-way, tip {c['two_way_tip_amplitude_m']:.4f} "
         f"m, {c['two_way_frequency_hz']:.2f} Hz), {c['runs']} runs ({c['stopped']}), "
-        f"{c['run_seconds'] / 60:.0f} min of runs with the segments'. {model} Then {seg}.{robust}"
+        f"{c['run_seconds'] / 60:.0f} min of runs with the designs' runs. {model} "
+        f"Then {seg}{wired}.{robust}"
     )
 
 

@@ -45,6 +45,8 @@ def summary_row(d: dict, rob: dict | None = None) -> dict:
         "segmented_gain_over_single_percent": seg.get("gain_over_single_percent"),
         "segment_runs": len(seg.get("runs", [])),
         "wired_wiring": (wired.get("design") or {}).get("wiring"),
+        "wired_segments": (wired.get("design") or {}).get("segments"),
+        "wired_one_electrode": bool(wired.get("one_electrode")),
         "wired_one_way_W": (wired.get("design") or {}).get("power_W"),
         "wired_two_way_W": wired_best.get("two_way_power_W"),
         "wired_load_factor": wired_best.get("load_factor"),
