@@ -6,12 +6,13 @@
 # start, `warm_start_from`). Every run's full-coverage psi is ranked in both electrode
 # studies, so each gives the frequency, tip amplitude, full-coverage and ACC-range voltage
 # and the ACC ranges; f_coarse and s_coarse also confirm their ACC and best ranges two-way.
-# The mesh is the flag's near-wall layer (fluid.layer at its defaults, even along the beam),
-# the default study's mesh, and the default study's rbf motion; the
-# Laplacian's records (accuracy_runs.*, on the channel graded by 3):
+# The mesh is the flag's near-wall layer (fluid.layer at its defaults, even along the beam)
+# and the default study's rbf motion (records accuracy_layer_*); the Laplacian's records
+# (accuracy_runs.*, on the channel graded by 3):
 # --config 'set={fluid.mesh_motion: laplacian, fluid.layer: null}' name=accuracy_laplacian.
-# The same study on the layer with 8 mm ends, or with the second-order wall gradient:
-# --configfile config/accuracy.yaml config/accuracy_ends.yaml (accuracy_wallgrad.yaml).
+# The default study's own mesh, the layer with 8 mm ends (its scene's fluid.layer), is
+# --configfile config/accuracy.yaml config/accuracy_ends.yaml (records
+# accuracy_layer_ends8_*); the second-order wall gradient: accuracy_wallgrad.yaml.
 #   snakemake --configfile config/accuracy.yaml --cores 2
 results: results
 name: accuracy

@@ -16,9 +16,10 @@ set:
   time.end: 10.0            # no cap: time.span caps a run from where it starts
   time.span: 0.8
 accuracy: coarse
-# the accuracy study of this mesh and motion (config/accuracy.yaml): the report quotes its
-# errors of this level, and puts them beside the summary tables' voltages
-accuracy_record: benchmarks/measured/accuracy_layer_runs.json
+# the accuracy study of this mesh and motion (config/accuracy.yaml with
+# config/accuracy_ends.yaml): the report quotes its errors of this level, against what they
+# are measured, and puts them beside the summary tables' voltages
+accuracy_record: benchmarks/measured/accuracy_layer_ends8_runs.json
 accuracy_levels:
   # coarse: outer loop to 1e-4 and pcorr to 1e-2: the same limit cycle as 1e-6 / 1e-5
   # (0.03 %), 13-25 % less fluid CPU (levers.json). Pressure solves at the base scene's

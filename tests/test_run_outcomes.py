@@ -205,6 +205,21 @@ def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_vol
     assert rows["slow"].count("70.6 (-1.6 %)") == 3
     assert "%" not in rows["still"]
     assert "f_coarse at 23.1 Hz (-2.7 %)" in text and "s_coarse at 14.8 Hz (-1.6 %)" in text
+    assert "measured by branch" not in text  # no references beside the record: not said
+    # the record's references (benchmarks.accuracy writes them beside it): what its errors
+    # are measured against, said under every table and in the Accuracy section
+    (tmp_path / "accuracy_references.json").write_text(json.dumps({
+        "f:tip_acc_V": {"value": 97.4, "order": 1.67, "how": "Richardson"},
+        "f:voltage_peak_V": {"value": 27.4, "order": 1.33, "how": "Richardson"},
+        "s:tip_acc_V": {"value": 73.3, "run": "s_fine", "how": "finest level run (fine)"},
+        "s:frequency_hz": {"value": 14.9, "order": 3.0, "how": "Richardson"}}))  # fmt: skip
+    run = subprocess.run(run.args, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    text = (tmp_path / "results/report.md").read_text()
+    said = ("The voltages' errors are measured by branch (f: against a Richardson value "
+            "(observed order 1.33-1.67); s: against the finest level run (fine)). A finest "
+            "level is itself not converged")  # fmt: skip
+    assert text.count(said) == 2  # under the table and in the Accuracy section
 
 
 @pytest.mark.parametrize(

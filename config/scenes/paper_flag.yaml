@@ -13,6 +13,11 @@ fluid:
   viscosity: 0.2
   inlet_velocity: 15.0
   mesh: coarse
+  # the near-wall layer (fluid.layer's defaults) with 8 mm cells at the clamp and the tip:
+  # at equal cells every voltage, the amplitude and the frequency nearer the finer levels
+  # (coarse +2.2 to +4.6 %, at 7 % more time a step), and medium with them above the even
+  # layer's fine (docs/results.md "The mesh family"; accuracy_layer_ends8_*)
+  layer: {end_cell: 8.0e-3}
   dt: 2.0e-4
   outer_correctors: 20
   outer_tolerance: 1.0e-6

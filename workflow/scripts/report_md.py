@@ -89,9 +89,45 @@ NO_ACCURACY_RECORD = (
 )
 
 
-def expected_error_note(errors, study, level):
+#: the voltages whose reference :func:`reference_text` names
+VOLTAGES = ("voltage_peak_V", "tip_acc_V", "length_acc_V")
+
+
+def reference_text(record) -> str:
+    """What the accuracy record's errors are measured against (its
+    ``<name>_references.json``, beside ``<name>_runs.json``), per branch, for the
+    voltages; '' without that file. A finest level is not itself converged: an error
+    against it is smaller than the error against the converged value."""
+    if record is None:
+        return ""
+    path = Path(record).with_name(Path(record).name.removesuffix("_runs.json")
+                                  + "_references.json")  # fmt: skip
+    if not path.exists():
+        return ""
+    refs = json.loads(path.read_text())
+    by_branch = {}
+    for key, ref in refs.items():
+        branch, _, quantity = key.partition(":")
+        if quantity in VOLTAGES:
+            by_branch.setdefault(branch, []).append(ref)
+    said = []
+    for branch, got in sorted(by_branch.items()):
+        orders = [r["order"] for r in got if "order" in r]
+        finest = sorted({r["how"] for r in got if "order" not in r})
+        parts = [f"a Richardson value (observed order {min(orders):.2f}-{max(orders):.2f})"
+                 ] if orders else []  # fmt: skip
+        said.append(f"{branch}: against " + " or ".join(parts + [f"the {h}" for h in finest]))
+    text = f"The voltages' errors are measured by branch ({'; '.join(said)})."
+    if any("order" not in r for got in by_branch.values() for r in got):
+        text += (" A finest level is itself not converged: on levels that converge "
+                 "monotonically an error against it understates the error.")  # fmt: skip
+    return text
+
+
+def expected_error_note(errors, study, level, reference=""):
     """The sentence under a summary table: where its one-way voltages' bracketed errors
-    come from, or why there are none."""
+    come from (and, ``reference``, against what: :func:`reference_text`), or why there
+    are none."""
     if not level:
         return "The study names no accuracy level: its voltages' expected error is unknown."
     have = {b: e for b, e in errors.items() if e.get(study) is not None}
@@ -105,7 +141,7 @@ def expected_error_note(errors, study, level):
         "the accuracy study's error of its ACC-range voltage in this study, on the "
         f"branch nearest the condition's frequency ({runs}); negative: the value is "
         "low. The two-way voltages' own mesh error is not measured (they run on the "
-        "same mesh)."
+        "same mesh)." + (f" {reference}" if reference else "")
     )
 
 
@@ -117,9 +153,11 @@ def accuracy_section(accuracy, record, results, level):
     L = ["## Accuracy", ""]
     if level:
         errs = level_error(accuracy, level)
+        ref = reference_text(record)
         L += [f"Expected error of this study's level (`{level}`), from the accuracy study "
               "(`config/accuracy.yaml`) against its reference level: "
-              + ("; ".join(errs) if errs else "not measured yet") + ".", ""]  # fmt: skip
+              + ("; ".join(errs) if errs else "not measured yet") + "."
+              + (f" {ref}" if ref else ""), ""]  # fmt: skip
         L += [level_rule_text(accuracy), ""]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
@@ -429,6 +467,7 @@ def main():
     ]
     # each branch's expected voltage errors at the study's level, for every study's table
     errors = level_voltage_errors(accuracy or [], args.level) if args.level else {}
+    reference = reference_text(args.accuracy)
     for study in args.studies:
         path = study_dir / f"summary_{study}.csv"
         rows = read_csv(path) if path.exists() else None
@@ -485,7 +524,7 @@ def main():
                     ]
                 body.append(line)
             L += table(head, body)
-            L += [expected_error_note(errors, study, args.level), ""]
+            L += [expected_error_note(errors, study, args.level, reference), ""]
         robust = study_dir / "robust.csv"
         if study == args.studies[0] and robust.exists():
             L += robust_section(read_csv(robust))
