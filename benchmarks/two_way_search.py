@@ -77,8 +77,14 @@ def main(argv=None) -> int:
     rows += [{"condition": d["condition"], "name": s["name"], "stage": "wired", **s}
              for d in searches for s in (d.get("wired") or {}).get("runs", [])]  # fmt: skip
     summaries = [summary_row(d, r) for d, r in zip(searches, robusts, strict=True)]
+    # what made it: the study's snakemake (its searches are its two_way_search jobs), then
+    # this command
+    made_by = [
+        f"snakemake --cores 2 {rel(args.study)}/<condition>/two_way_search/search.json",
+        f"python -m benchmarks.two_way_search {rel(args.study)} --out {args.out}",
+    ]
     write_rows(args.out, rows, study=rel(args.study), commit=commit(args.study),
-               conditions=summaries)  # fmt: skip
+               commands=made_by, conditions=summaries)  # fmt: skip
     for r in summaries:
         print(f"{r['condition']}: {r['runs']} runs ({r['stopped']}); two-way "
               f"{r['two_way_W']} W against {r['one_way_W']} W one-way")  # fmt: skip
