@@ -80,7 +80,8 @@ def main(argv=None) -> int:
     # what made it: the study's snakemake (its searches are its two_way_search jobs), then
     # this command
     made_by = [
-        f"snakemake --cores 2 {rel(args.study)}/<condition>/two_way_search/search.json",
+        f"snakemake --cores 2 on the study's config (its two_way_search jobs write "
+        f"{rel(args.study)}/*/two_way_search)",
         f"python -m benchmarks.two_way_search {rel(args.study)} --out {args.out}",
     ]
     write_rows(args.out, rows, study=rel(args.study), commit=commit(args.study),
