@@ -16,10 +16,10 @@ from .baseline import strain_nodes
 from .optimum import exact_optimum
 from .parallel_proof import prove_parallel
 from .params import CircuitConstants
-from .periodic import limit_cycle_spectrum, mean_power
+from .periodic import limit_cycle_spectrum, mean_power, pair_power_matrix
 from .record import PsiRecord
 from .segment_problem import SegmentProblem, gap_stations
-from .segments import best_segments, pair_power_matrix, tail_matrix
+from .segments import best_segments, tail_matrix
 from .series_proof import prove_series
 from .wiring import WIRINGS, design_power
 

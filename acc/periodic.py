@@ -47,6 +47,7 @@ __all__ = [
     "peak_voltage",
     "log_grid_bound",
     "golden_max",
+    "pair_power_matrix",
 ]
 
 #: harmonics kept by default. The flag's rotation differences hold more than 99.7 % of
@@ -251,3 +252,17 @@ def voltage_waveform(spec: LimitCycleSpectrum, D, C, R, theta: float, samples: i
 def peak_voltage(spec: LimitCycleSpectrum, D, C, R, theta: float, samples: int = 256):
     """``max |phi|`` of the periodic voltage over its periods, V (``(...)``)."""
     return np.max(np.abs(voltage_waveform(spec, D, C, R, theta, samples)), axis=(0, -1))
+
+
+def pair_power_matrix(spec: LimitCycleSpectrum, x, c: float, theta: float):
+    """Best power ``P[i, j]`` (W) and its load ``R[i, j]`` (Ohm) of every station pair
+    ``i < j``; ``-inf`` and NaN elsewhere."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    i, j = np.triu_indices(n, 1)
+    P = np.full((n, n), -np.inf)
+    Rm = np.full((n, n), np.nan)
+    for sl in np.array_split(np.arange(i.size), max(1, i.size // 20000)):
+        R, p = best_load(spec, spec.difference(i[sl], j[sl]), c * (x[j[sl]] - x[i[sl]]), theta)
+        P[i[sl], j[sl]], Rm[i[sl], j[sl]] = p, R
+    return P, Rm

@@ -31,9 +31,15 @@ from peh_signals import NotLimitCycleError, lco_period
 
 from .optimum import evaluate_pairs
 from .params import CircuitConstants
-from .periodic import _G, _weights, golden_max, limit_cycle_spectrum, log_grid_bound
+from .periodic import (
+    _G,
+    _weights,
+    golden_max,
+    limit_cycle_spectrum,
+    log_grid_bound,
+    pair_power_matrix,
+)
 from .record import PsiRecord
-from .segments import pair_power_matrix
 
 __all__ = ["GOALS", "robust_design"]
 

@@ -9,15 +9,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .periodic import LimitCycleSpectrum
+from .one_way_field import OneWayField
 
 __all__ = ["SegmentProblem", "gap_stations"]
 
 
 # eq=False: x is an array, and two problems are the same only when they are one object
 @dataclass(frozen=True, eq=False)
-class SegmentProblem:
-    """The best design of at most ``N`` segments, at least ``gap`` steps apart, sought.
+class SegmentProblem(OneWayField):
+    """The best design of at most ``N`` segments, at least ``gap`` steps apart, sought: a
+    :class:`acc.one_way_field.OneWayField` (so one range's power and best load too) with
+    the segments allowed.
 
     Attributes
     ----------
@@ -36,10 +38,6 @@ class SegmentProblem:
         (:func:`gap_stations` turns a distance into them).
     """
 
-    spec: LimitCycleSpectrum
-    x: np.ndarray
-    c: float
-    theta: float
     N: int
     gap: int
 

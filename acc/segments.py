@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .periodic import LimitCycleSpectrum, best_load
+from .periodic import LimitCycleSpectrum, pair_power_matrix
 from .segment_problem import SegmentProblem
 from .wiring import WIRINGS, combine, design_power
 
@@ -58,20 +58,6 @@ class SegmentedDesign:
     def gap_percent(self) -> float:
         """How far below its proven bound the design may be, per cent."""
         return 100.0 * (1.0 - self.power_W / self.upper_bound_W)
-
-
-def pair_power_matrix(spec: LimitCycleSpectrum, x, c: float, theta: float):
-    """Best power ``P[i, j]`` (W) and its load ``R[i, j]`` (Ohm) of every station pair
-    ``i < j``; ``-inf`` and NaN elsewhere."""
-    x = np.asarray(x, dtype=float)
-    n = x.size
-    i, j = np.triu_indices(n, 1)
-    P = np.full((n, n), -np.inf)
-    Rm = np.full((n, n), np.nan)
-    for sl in np.array_split(np.arange(i.size), max(1, i.size // 20000)):
-        R, p = best_load(spec, spec.difference(i[sl], j[sl]), c * (x[j[sl]] - x[i[sl]]), theta)
-        P[i[sl], j[sl]], Rm[i[sl], j[sl]] = p, R
-    return P, Rm
 
 
 def _dp(G: np.ndarray, N: int, gap: int):

@@ -5,9 +5,9 @@
 
 Writes <out>_wall.json (wall time of the whole command, jobs, core-minutes of the jobs
 and how many the two cores left idle, the ACC choice against the best range over all
-rankings, the two-way confirmations) and <out>_rankings.json (each condition's ACC and
-best range and voltage in both studies), from the study's summaries, two-way tables and
-the jobs' benchmark files.
+rankings, the two-way confirmations, the two-way searches' job seconds) and
+<out>_rankings.json (each condition's ACC and best range and voltage in both studies),
+from the study's summaries, two-way tables and the jobs' benchmark files.
 """
 
 from __future__ import annotations
@@ -85,7 +85,12 @@ def main(argv=None) -> int:
         "acc_within_best_percent": round(100 * (1 - ratio), 2),
         "rankings": 2 * len(ranked),
         "confirm": confirmations(study),
-    }
+        # the two-way searches' own jobs (rule two_way_search and two_way_robust), seconds
+        "search_job_s": {b.parent.parent.name: round(read_benchmark(b)["s"])
+                         for b in sorted(study.glob("*/benchmarks/two_way_search.tsv"))},
+        "robust_job_s": {b.parent.parent.name: round(read_benchmark(b)["s"])
+                         for b in sorted(study.glob("*/benchmarks/two_way_robust.tsv"))},
+    }  # fmt: skip
     Path(f"{args.out}_wall.json").write_text(json.dumps(record, indent=2) + "\n")
     rec = {"what": f"the ACC choice and the best one-way range of each condition and study in "
            f"the default study of commit {args.commit} (results/flag/summary_tip.csv and "

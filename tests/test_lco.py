@@ -60,12 +60,16 @@ def test_settle_ends_a_run_only_once_tip_and_voltage_repeat():
     assert steady_at(0.6, drifting, with_circuit=False)  # no circuit: the tip decides
 
 
-@pytest.mark.parametrize("drift, steady", [(0.0, True), (4.0, False)])
-def test_settle_waits_for_the_range_the_criterion_chooses(drift, steady):
+@pytest.mark.parametrize("drift, steady, at_full_rtol", [(0.0, True, True), (4.0, False, False),
+                                                         (2.0, False, True)])  # fmt: skip
+def test_settle_waits_for_the_range_the_criterion_chooses(drift, steady, at_full_rtol,
+                                                          monkeypatch):  # fmt: skip
     """A flag can repeat its tip motion and its full-coverage voltage while the range
     that the tip study's criterion picks still drifts: a second shape that vanishes at the
     clamp and at the tip and grows by 3 % a period. With ``studies`` the run is held until
-    that range's one-way voltage has settled, as its ranking will test it."""
+    that range's one-way voltage has settled, as its ranking will test it; within a
+    margin (RANKING_MARGIN) of the ranking's own tolerance, so that a range drifting just
+    under it (drift 2.0) is held too, as the ranking's estimate of it may come out over."""
     from types import SimpleNamespace
 
     import scipy.sparse as sp
@@ -106,3 +110,5 @@ def test_settle_waits_for_the_range_the_criterion_chooses(drift, steady):
     assert on_limit_cycle(rec, model, Settle(periods=4, rtol=0.02), since=0.0)
     held = Settle(periods=4, rtol=0.02, studies=["tip"])
     assert on_limit_cycle(rec, model, held, since=0.0) is steady
+    monkeypatch.setattr("beam_solver.coupling.lco.RANKING_MARGIN", 1.0)  # the bare 2 %
+    assert on_limit_cycle(rec, model, held, since=0.0) is at_full_rtol

@@ -126,12 +126,21 @@ def watched_voltages(recorder: Recorder, model: BeamModel) -> np.ndarray:
     return recorder.voltages().T
 
 
+#: the share of ``settle.rtol`` that the criterion's ranges must hold in the run: the
+#: ranking tests them again on the written record (its stations, every other sample, its
+#: own period from the whole field), and the two estimates of one 2 % test differ by a few
+#: hundredths of a per cent: v13p4_r20p6 passed the run's test and its ACC range then
+#: changed by 2.03 % in the ranking's, which refused it and stopped the study
+RANKING_MARGIN = 0.75
+
+
 def criterion_ranges_steady(
     recorder: Recorder, model: BeamModel, settle, since: float, period: float
 ) -> bool:
     """True when the range that the criterion chooses in each of ``settle.studies``
-    holds a steady one-way voltage over ``settle.periods`` periods: what the ranking
-    tests of its answer (``acc.rank_study``), on the rotation field recorded since
+    holds a steady one-way voltage over ``settle.periods`` periods within
+    ``RANKING_MARGIN * settle.rtol``: what the ranking tests of its answer
+    (``acc.rank_study``, at ``settle.rtol``), on the rotation field recorded since
     ``since``, its criterion read from the last periods as the ranking reads it."""
     if not settle.studies or model.electrode is None:
         return True
@@ -147,5 +156,6 @@ def criterion_ranges_steady(
     # c per length from the section: a parallel wiring's one electrode spans gaps
     circuit = CircuitConstants(theta=e.theta, c=model.section.capacitance_per_length, R=e.R)
     phi = voltages(t, recorder.s, Q, ranges, circuit, period=period)
-    m = steady_metrics(t, phi, period=period, rtol=settle.rtol, min_periods=settle.periods)
+    m = steady_metrics(t, phi, period=period, rtol=RANKING_MARGIN * settle.rtol,
+                       min_periods=settle.periods)  # fmt: skip
     return bool(m.steady.all())
