@@ -624,31 +624,42 @@ def two_way_loads() -> str:
     return "\n".join(lines)
 
 
+#: the default study's searches (its own mesh), then earlier ones kept for what they hold
+SEARCH_RECORDS = ("two_way_search_flag.json", "two_way_search_even_v15.json",
+                  "two_way_search_even_v12.json")  # fmt: skip
+
+
+def _search_records() -> list[tuple[str, dict]]:
+    return [(name, _load(name)) for name in SEARCH_RECORDS if (MEASURED / name).exists()]
+
+
 def two_way_search() -> str:
     """The default study's two-way searches (benchmarks/two_way_search.py, one record a
-    study folder): per condition the one-way optimum, the searched two-way optimum, the
-    energy balance's check on the runs it was not fitted to, the segments and the robust
+    study folder), then the earlier searches on the even layer (with the wired design):
+    per condition the one-way optimum, the searched two-way optimum, the energy balance's
+    check on the runs it was not fitted to, the segments, the wired design and the robust
     design two-way, and the runs' cost."""
     lines = []
-    for path in sorted(MEASURED.glob("two_way_search_*.json")):
-        rec = _load(path.name)
-        lines += [_search_line(c, rec["commit"]) for c in rec["conditions"]]
+    for name, rec in _search_records():
+        where = "" if name == SEARCH_RECORDS[0] else f"the even layer, `{name[:-5]}`; "
+        lines += [_search_line(c, f"{where}at {rec['commit']}") for c in rec["conditions"]]
     return "\n".join(lines)
 
 
 def designer() -> str:
-    """README's lines for a designer: the load and power two-way, from the searches."""
+    """README's lines for a designer: the load and power two-way, from the default
+    study's searches (the first record there is)."""
     parts = []
-    for path in sorted(MEASURED.glob("two_way_search_*.json"), reverse=True):  # v15, v12
-        for c in _load(path.name)["conditions"]:
-            R1, R2, P1, P2 = (c[k] for k in ("one_way_R_Ohm", "two_way_R_Ohm", "one_way_W",
-                                             "two_way_W"))  # fmt: skip
-            seg = c.get("segmented_gain_over_single_percent")
-            parts.append(
-                f"{c['condition']}: {R2:.0f} Ohm ({100 * (R2 / R1 - 1):+.0f} % on the one-way "
-                f"match), {P2:.1f} W ({100 * (P2 / P1 - 1):+.0f} % on one-way)"
-                + (f", 3 segments {seg:+.0f} % on one range" if seg is not None else "")
-            )
+    name, rec = _search_records()[0]
+    for c in sorted(rec["conditions"], key=lambda c: -c["one_way_W"]):  # v15, then v12
+        R1, R2, P1, P2 = (c[k] for k in ("one_way_R_Ohm", "two_way_R_Ohm", "one_way_W",
+                                         "two_way_W"))  # fmt: skip
+        seg = c.get("segmented_gain_over_single_percent")
+        parts.append(
+            f"{c['condition']}: {R2:.0f} Ohm ({100 * (R2 / R1 - 1):+.0f} % on the one-way "
+            f"match), {P2:.1f} W ({100 * (P2 / P1 - 1):+.0f} % on one-way)"
+            + (f", 3 segments {seg:+.0f} % on one range" if seg is not None else "")
+        )
     return "Two-way, the load that harvests the most and its power: " + "; ".join(parts) + "."
 
 
@@ -695,7 +706,7 @@ def _search_line(c: dict, commit: str) -> str:
         if c.get("robust_two_way_W") else ""
     )  # fmt: skip
     return (
-        f"- {c['condition']} (at {commit}): one-way optimum [{c['one_way_x1_m']:.3f}, "
+        f"- {c['condition']} ({commit}): one-way optimum [{c['one_way_x1_m']:.3f}, "
         f"{c['one_way_x2_m']:.3f}] m at {c['one_way_R_Ohm']:.0f} Ohm, {c['one_way_W']:.2f} W; "
         f"two-way optimum [{c['two_way_x1_m']:.3f}, {c['two_way_x2_m']:.3f}] m at "
         f"{c['two_way_R_Ohm']:.0f} Ohm, {c['two_way_W']:.2f} W measured "
