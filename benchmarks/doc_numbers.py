@@ -54,44 +54,46 @@ def _span(values, spec: str) -> str:
 RECHECKED = "259ab55"
 
 
+#: the default study's record (benchmarks.study_cost and benchmarks.study_record), and the
+#: mesh it ran
+STUDY = "study_flag_ends8"
+STUDY_MESH = "the flag's near-wall layer with 8 mm cells at the clamp and the tip"
+
+
 def study_summary() -> str:
-    """The default study on its mesh (the flag's near-wall layer), and the one before."""
-    wall, rows = _load("study_flag_layer_wall.json"), _load("study_flag_layer.json")
+    """The default study on its mesh, with its two-way searches."""
+    wall, rows = _load(f"{STUDY}_wall.json"), _load(f"{STUDY}.json")
     minutes, seconds = divmod(int(wall["wall_s"]), 60)
     done = [r for r in rows if r["state"] == "limit cycle"]
     checked = sum(int(r["checked_times"] or 0) for r in rows)
     c = wall["confirm"]
-    ranked = _load("study_flag_layer_rankings.json")["rows"]
+    ranked = _load(f"{STUDY}_rankings.json")["rows"]
     same = sum(r[s]["acc_m"] == r[s]["best_m"] for r in ranked for s in ("tip", "length"))
     others = "other" if wall["rankings"] - same == 1 else f"other {wall['rankings'] - same}"
-    before = _load("study_flag_wall.json")
-    b_min, b_s = divmod(int(before["wall_s"]), 60)
+    within = (f" and within {wall['acc_within_best_percent']:g} % of it in the {others}"
+              if same < wall["rankings"] else "")  # fmt: skip
+    searches = ", ".join(f"{k} {v / 60:.0f} min" for k, v in wall.get("search_job_s", {}).items())
     return (
-        f"Measured on commit {wall['commit']} (the flag's near-wall layer, the rbf motion) "
-        f"in a fresh clone on a 2-core machine: **{minutes} min {seconds} s**, "
-        f"{wall['jobs']} jobs, exit {wall['exit_status']}, but the machine was shared for "
-        "its first quarter hour (two other processes), so this is no measure of the "
-        "30-minute budget. Side by side on one machine the layer costs what the graded mesh "
-        "did a step (docs/results.md, The mesh family); the graded mesh's study took "
-        f"{b_min} min {b_s} s alone on another machine (commit {before['commit']}). "
-        f"{len(done)} of {len(rows)} conditions on their limit cycles with "
+        f"Measured on commit {wall['commit']} ({STUDY_MESH}, the rbf motion) in a fresh "
+        f"clone: **{minutes} min {seconds} s**, {wall['jobs']} jobs, exit "
+        f"{wall['exit_status']}; {wall['what'].split(', ', 1)[-1]}."
+        + (f" Its two-way searches' jobs: {searches}." if searches else "")
+        + f" {len(done)} of {len(rows)} conditions on their limit cycles with "
         f"{sum(int(r['unconverged_steps']) for r in rows)} unconverged steps "
         f"({_span([r['frequency_hz'] for r in done], '.1f')} Hz, tip amplitude "
         f"{_span([r['tip_amplitude_m'] for r in done], '.3f')} m); checkMesh of "
         f"{checked} written times: worst non-orthogonality "
         f"{max(r['max_non_orthogonality'] for r in rows):.1f} deg, "
         f"{sum(int(r['wrongly_oriented_faces']) for r in rows)} wrongly oriented faces. ACC "
-        f"is the best range in {same} of {wall['rankings']} rankings and within "
-        f"{wall['acc_within_best_percent']:g} % of it in the "
-        f"{others}; at {c['condition']} "
-        f"two-way {c['tip']['two_way_V']:g} V against {c['tip']['one_way_V']:g} V one-way "
-        f"(tip study), {c['length']['two_way_V']:g} against {c['length']['one_way_V']:g} V "
-        "(length study)."
+        f"is the best range in {same} of {wall['rankings']} rankings{within}; at "
+        f"{c['condition']} two-way {c['tip']['two_way_V']:g} V against "
+        f"{c['tip']['one_way_V']:g} V one-way (tip study), {c['length']['two_way_V']:g} "
+        f"against {c['length']['one_way_V']:g} V (length study)."
     )
 
 
 def study_table() -> str:
-    rows = _load("study_flag_layer.json")
+    rows = _load(f"{STUDY}.json")
     head = ("condition", "started from", "state", "simulated (periods)", "steps",
             "wall of its steps", "iterations / correctors a step", "f", "tip amplitude",
             "largest tip rotation", "worst non-orthogonality", "job wall")  # fmt: skip
@@ -151,7 +153,7 @@ def turek_hron() -> str:
 
 
 def study_rankings() -> str:
-    rec = _load("study_flag_layer_rankings.json")
+    rec = _load(f"{STUDY}_rankings.json")
     lines = ["| condition | tip study: ACC range, V | best range, V | length study: ACC range, V "
              "| best range, V |", "| --- | --- | --- | --- | --- |"]  # fmt: skip
     for r in rec["rows"]:

@@ -63,21 +63,26 @@ def main(argv=None) -> int:
     ap.add_argument("--end", required=True, help="`date` at its end")
     ap.add_argument("--jobs", type=int, required=True)
     ap.add_argument("--machine", default="the 2-core machine, nothing else running")
+    ap.add_argument("--paused-s", type=float, default=0.0,
+                    help="seconds between --start and --end when the study did not run "
+                         "(stopped, then resumed): taken off its wall")  # fmt: skip
     ap.add_argument("--out", required=True, help=OUT_HELP)
     args = ap.parse_args(argv)
     study = args.study_dir
-    wall = (_when(args.end) - _when(args.start)).total_seconds()
+    wall = (_when(args.end) - _when(args.start)).total_seconds() - args.paused_s
     # the command's jobs: each benchmark file is its rule's last job (read_benchmark)
     job_s = sum(read_benchmark(b)["s"] for b in study.glob("*/benchmarks/*.tsv"))
     ranked = rankings(study)
     ratio = min(r[s]["acc_V"] / r[s]["best_V"] for r in ranked for s in ("tip", "length"))
     record = {
-        "what": "the default study (config/config.yaml) in one uninterrupted `bash .ci/setup "
-        f"&& snakemake --cores 2` in a fresh clone, {args.machine}",
+        "what": "the default study (config/config.yaml) in "
+        + ("two sittings of" if args.paused_s else "one uninterrupted")
+        + f" `bash .ci/setup && snakemake --cores 2` in a fresh clone, {args.machine}",
         "commit": args.commit,
         "start": args.start,
         "end": args.end,
         "wall_s": round(wall),
+        "paused_s": round(args.paused_s),
         "jobs": args.jobs,
         "exit_status": 0,
         "job_core_minutes": round(job_s / 60),

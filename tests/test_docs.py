@@ -69,7 +69,7 @@ def test_a_changed_record_makes_its_block_stale(tmp_path, monkeypatch):
 
     def edited(name):
         data = original(name)
-        if name == "study_flag_wall.json":
+        if name == f"{doc_numbers.STUDY}_wall.json":
             data = {**data, "wall_s": data["wall_s"] + 60}
         return data
 
