@@ -665,34 +665,49 @@ def designer() -> str:
     return "Two-way, the load that harvests the most and its power: " + "; ".join(parts) + "."
 
 
+def _design_text(c: dict, key: str, runs_key: str, what: str, loads: str,
+                 short: str) -> str:  # fmt: skip
+    """A designed electrode of a search record run two-way (``key``: segmented or wired),
+    as a clause: its best two-way power against the one range's, or that its flutter
+    died at every load, or '' when it was not run."""
+    if c.get(f"{key}_two_way_W"):
+        return (f"{what}, {c[f'{key}_one_way_W']:.1f} W one-way, gave "
+                f"{c[f'{key}_two_way_W']:.2f} W two-way at {loads} "
+                f"x{c[f'{key}_load_factor']:.2f}, {c[f'{key}_gain_over_single_percent']:+.1f} % "
+                f"against the one range two-way ({c[runs_key]} runs)")  # fmt: skip
+    if c.get(runs_key):
+        return f"{short} stopped the flutter at every load tried ({c[runs_key]} runs)"
+    return ""
+
+
 def _search_line(c: dict, commit: str) -> str:
     """One searched condition of a two_way_search record, as a list item."""
     m = c["model_optimum"] or {}
-    if c.get("segmented_two_way_W"):
-        seg = (f"the one-way best 3 segments on their own loads, {c['segmented_one_way_W']:.1f} W "
-               f"one-way, gave {c['segmented_two_way_W']:.2f} W two-way at their loads "
-               f"x{c['segmented_load_factor']:.2f}, "
-               f"{c['segmented_gain_over_single_percent']:+.1f} % against the one range "
-               f"two-way ({c['segment_runs']} runs)")  # fmt: skip
-    elif c.get("segment_runs"):
-        seg = "the one-way best 3 segments stopped the flutter at every load tried"
-        seg += f" ({c['segment_runs']} runs)"
-    else:
-        seg = "the segments were not run"
+    seg = (
+        _design_text(
+            c,
+            "segmented",
+            "segment_runs",
+            "the one-way best 3 segments on their own loads",
+            "their loads",
+            "the one-way best 3 segments",
+        )
+        or "the segments were not run"
+    )
     if c.get("wired_one_electrode"):
         wired = ("; the one-way best single-load wiring is one electrode (no split pays "
                  "one-way), which the search's runs cover")  # fmt: skip
-    elif c.get("wired_two_way_W"):
-        wired = (f"; the one-way best single-load wiring ({c['wired_wiring']}, "
-                 f"{c['wired_segments']} segments on one load), {c['wired_one_way_W']:.1f} W "
-                 f"one-way, gave {c['wired_two_way_W']:.2f} W two-way at its load "
-                 f"x{c['wired_load_factor']:.2f}, {c['wired_gain_over_single_percent']:+.1f} % "
-                 f"against the one range two-way ({c['wired_runs']} runs)")  # fmt: skip
-    elif c.get("wired_runs"):
-        wired = (f"; the one-way best single-load wiring stopped the flutter at every load "
-                 f"tried ({c['wired_runs']} runs)")  # fmt: skip
     else:
-        wired = ""
+        what = "the one-way best single-load wiring"
+        wired = _design_text(
+            c,
+            "wired",
+            "wired_runs",
+            f"{what} ({c.get('wired_wiring')}, {c.get('wired_segments')} segments on one load)",
+            "its load",
+            what,
+        )
+        wired = f"; {wired}" if wired else ""
     model = (
         f"The energy balance fitted on the load step (Pc = {c['model_capacity_W']:.1f} W, sigma "
         f"= {c['model_stiffening']:.3f}) misses the other runs by at most "

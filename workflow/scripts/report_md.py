@@ -145,19 +145,18 @@ def expected_error_note(errors, study, level, reference=""):
     )
 
 
-def accuracy_section(accuracy, record, results, level):
+def accuracy_section(accuracy, record, results, level, reference=""):
     """The accuracy study's figure and table, from the record the config names (glue:
-    the numbers are that record's)."""
+    the numbers are that record's); ``reference``: :func:`reference_text` of it."""
     # the record's own figure: <name>_runs.json beside <name>_pareto.png
     figure = record.with_name(record.name.removesuffix("_runs.json") + "_pareto.png")
     L = ["## Accuracy", ""]
     if level:
         errs = level_error(accuracy, level)
-        ref = reference_text(record)
         L += [f"Expected error of this study's level (`{level}`), from the accuracy study "
               "(`config/accuracy.yaml`) against its reference level: "
               + ("; ".join(errs) if errs else "not measured yet") + "."
-              + (f" {ref}" if ref else ""), ""]  # fmt: skip
+              + (f" {reference}" if reference else ""), ""]  # fmt: skip
         L += [level_rule_text(accuracy), ""]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
@@ -561,7 +560,7 @@ def main():
             [[c, failure(logs, study_dir, c).replace("|", "/")] for c in failed],
         )
     if accuracy is not None:
-        L += accuracy_section(accuracy, Path(args.accuracy), results, args.level)
+        L += accuracy_section(accuracy, Path(args.accuracy), results, args.level, reference)
     else:
         L += [
             "## Accuracy",
