@@ -288,7 +288,9 @@ def optimal_resistance(
     ValueError
         When the best power lies on a bound of the search interval.
     NotLimitCycleError
-        When no load in the interval gives a limit cycle.
+        When no load in the interval gives a limit cycle, or the best one borders a load
+        that does not (a motion steady in displacement but not in rate, which small
+        loads follow: the optimum is then not resolved).
     """
     theta, c = circuit.theta, circuit.c
     x = as_stations(x)
@@ -323,6 +325,15 @@ def optimal_resistance(
         raise ValueError(
             f"bounds: the mean power is largest at the bound R = {math.exp(logs[k]):.4g} Ohm; "
             f"widen bounds={bounds!r}"
+        )
+    if np.isnan(p[k - 1]) or np.isnan(p[k + 1]):
+        # the best steady load borders loads whose voltage is not steady: the power's
+        # maximum may lie among those, so this one is an edge, not an optimum
+        side = k - 1 if np.isnan(p[k - 1]) else k + 1
+        raise NotLimitCycleError(
+            f"[{x1:.6g}, {x2:.6g}] m: the best steady load, {math.exp(logs[k]):.4g} Ohm, "
+            f"borders one whose voltage is not on a limit cycle ({math.exp(logs[side]):.4g} "
+            f"Ohm): the optimal load is not resolved"
         )
 
     def loss(s: float) -> float:

@@ -504,9 +504,9 @@ def cost_estimate() -> str:
             f"{e['core_hours']:.1f} core-hours, critical path {e['critical_path_h']:.2f} h, "
             f"{e['wall_h']:.2f} h on {e['nodes']} node(s) of {e['cores']} cores{on}."
         )
-    flag = _load("study_flag_wall.json")
+    flag = _load("study_flag_ends8_wall.json")
     lines.append(
-        f"- measured, the default study (with the rbf motion) on 2 cores: "
+        f"- measured, the default study (the layer with 8 mm ends, rbf motion) on 2 cores: "
         f"{flag['wall_s'] / 3600:.2f} h wall, {flag['job_core_minutes'] / 60:.2f} core-hours of "
         f"jobs (commit {flag['commit']}; the estimate takes its rule costs from that same run, "
         "so this checks the schedule, not the costs)."

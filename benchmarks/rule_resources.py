@@ -72,12 +72,35 @@ def _step(run: Path) -> float | None:
     return json.loads(scene.read_text())["fluid"]["dt"] if scene.exists() else None
 
 
+def search_job(bench: Path) -> dict | None:
+    """A ``two_way_search`` job: its wall seconds and the coupled runs it spent (its
+    ``run*``, ``seg*`` and ``wire*`` folders with a summary), one after another; None
+    for a job that spent none."""
+    folders = [d for pattern in ("run*", "seg*", "wire*")
+               for d in sorted((bench.parent.parent / "two_way_search").glob(pattern))
+               if RunFolder(d).summary.exists()]  # fmt: skip
+    if not folders:
+        return None
+    steps = [json.loads(RunFolder(d).summary.read_text()).get("fluid_timings", {}).get("steps")
+             for d in folders]  # fmt: skip
+    return {
+        "rule": "two_way_search", "condition": bench.parent.parent.name, "range": None,
+        "start": "warm", "seconds": round(read_benchmark(bench)["s"], 1),
+        "steps": sum(n or 0 for n in steps), "runs": len(folders),
+        "dt_s": _step(folders[0]), "copied": False,
+    }  # fmt: skip
+
+
 def coupled_runs(study: Path) -> list[dict]:
     """Every ``fsi`` and ``warm_range`` job: rule, condition, range (``study/name``),
-    start, wall seconds, steps, step, and whether it copied an equal range's run."""
+    start, wall seconds, steps, step, and whether it copied an equal range's run; and
+    every ``two_way_search`` job with the coupled runs it spent (``runs``)."""
     runs = []
     for bench in sorted(study.glob("*/benchmarks/*.tsv")):
         rule, run = rule_of(bench.stem), run_dir(bench)
+        if rule == "two_way_search" and (job := search_job(bench)):
+            runs.append(job)
+            continue
         if rule not in ("fsi", "warm_range") or run is None:
             continue
         summary = json.loads(RunFolder(run).summary.read_text())

@@ -122,6 +122,26 @@ def test_optimal_resistance_of_a_harmonic_motion():
         )
 
 
+def test_an_optimal_load_beside_unsteady_loads_is_not_called_an_optimum():
+    """A motion steady in displacement but not in rate (a beating fifth harmonic): the
+    voltage of a small load, which follows the rate, changes by more than the 2 % a
+    period the steady test allows, that of a large load does not. The best steady load
+    is then an edge of the steady loads (421.7 Ohm against the harmonic 1 / (w C_p) =
+    240 Ohm), and no optimum."""
+    x = np.linspace(0.0, 1.0, 21)
+    t = np.arange(0.0, 1.6 + 5e-4, 1e-3)
+    w = 2 * np.pi * 5.0
+    beat = np.sin(w * t) + 0.02 * (1.0 + np.sin(w * t / 3.3)) * np.sin(5 * w * t)
+    Q = np.outer(0.02 * modes.mode_slope(x, 1), beat)
+    circuit = acc.CircuitConstants(THETA, 2.6562e-4, 1.0)
+    with pytest.raises(NotLimitCycleError, match="borders one whose voltage is not on"):
+        acc.optimal_resistance(t, x, Q, 0.3, 0.8, circuit)
+    # the same harmonic without the beat: the optimum, as above
+    Q = np.outer(0.02 * modes.mode_slope(x, 1), np.sin(w * t))
+    R = acc.optimal_resistance(t, x, Q, 0.3, 0.8, circuit)
+    assert R == pytest.approx(1.0 / (w * 2.6562e-4 * 0.5), rel=1e-2)
+
+
 @pytest.mark.parametrize("max_rows", [1, 3, 7, 50])
 def test_pair_blocks_cover_every_pair_once(max_rows):
     from acc.optimum import _blocks

@@ -48,6 +48,23 @@ def test_a_coupled_job_costs_its_steps_at_its_conditions_seconds_a_step():
     assert coupled_seconds("warm_range", "a", "warm", runs) is None
 
 
+def test_a_search_run_costs_the_seconds_a_run_of_the_records_search_jobs():
+    """The record's search job of condition a spent 1600 s on 8 runs (200 s a run), b's
+    900 s on 3: a's own figure for a, the median of both for a condition without one;
+    without any search job, a range job's warm start of the condition (or the rule's
+    median)."""
+    from workflow.cost_estimate import search_run_seconds
+
+    runs = [{"rule": "two_way_search", "condition": "a", "seconds": 1600.0, "runs": 8},
+            {"rule": "two_way_search", "condition": "b", "seconds": 900.0, "runs": 3},
+            {"rule": "warm_range", "condition": "a", "start": "warm", "seconds": 50.0,
+             "steps": 100, "dt_s": 4e-4}]  # fmt: skip
+    assert search_run_seconds("a", runs, {}) == 200.0
+    assert search_run_seconds("z", runs, {}) == pytest.approx(250.0)
+    assert search_run_seconds("a", runs[2:], {}) == 50.0
+    assert search_run_seconds("z", runs[2:], {"warm_range": 70.0}) == 70.0
+
+
 def test_a_level_costs_its_core_seconds_a_period_from_the_record_given(tmp_path):
     """The medium level at 60 core-s a period against the coarse level's 20, measured at
     2e-4 s and run at 4e-4 s: 3 x 0.5 = 1.5 times the coarse job; a record without the

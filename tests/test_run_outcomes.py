@@ -178,8 +178,10 @@ def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_vol
         head + "fast,24.0,0.08,0.53,0.70,91.7,0.53,0.70,91.7,0.53,0.70,91.7,1.0,2e5,\n"
         "slow,14.0,0.11,0.49,0.70,70.6,0.49,0.70,70.6,0.49,0.70,70.6,1.0,2e5,\n"
         "still,,0,,,0,,,0,,,0,,,no flutter (decay -4.54 1/s)\n"
+        "beating,23.0,0.10,0.51,0.70,75.8,0.51,0.70,75.8,0.51,0.70,75.8,1.0,,"
+        "the optimal load is not resolved\n"
     )
-    for c in ("fast", "slow", "still"):
+    for c in ("fast", "slow", "still", "beating"):
         (study / c / "acc/tip").mkdir(parents=True)
         (study / c / "acc/tip/choice_tip.json").write_text("{}")
     record = tmp_path / "accuracy_runs.json"
@@ -195,7 +197,7 @@ def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_vol
     run = subprocess.run(
         [sys.executable, str(ROOT / "workflow/scripts/report_md.py"), "--results",
          str(tmp_path / "results"), "--name", "flag", "--studies", "tip", "--conditions",
-         "fast", "slow", "still", "--kinds", "fsi", "fsi", "fsi", "--logs",
+         "fast", "slow", "still", "beating", "--kinds", "fsi", "fsi", "fsi", "fsi", "--logs",
          str(tmp_path / "logs"), "--level", "coarse", "--accuracy", str(record)],
         capture_output=True, text=True, timeout=120)  # fmt: skip
     assert run.returncode == 0, run.stderr
@@ -204,6 +206,9 @@ def test_the_summary_tables_put_the_expected_error_of_its_branch_beside_each_vol
     assert rows["fast"].count("91.7 (-2.7 %)") == 3
     assert rows["slow"].count("70.6 (-1.6 %)") == 3
     assert "%" not in rows["still"]
+    # a load left out says why, once, under its table; a still flag's note is its row's
+    assert text.count("- beating: no ACC optimal R: the optimal load is not resolved") == 1
+    assert "- still:" not in text
     assert "f_coarse at 23.1 Hz (-2.7 %)" in text and "s_coarse at 14.8 Hz (-1.6 %)" in text
     assert "measured by branch" not in text  # no references beside the record: not said
     # the record's references (benchmarks.accuracy writes them beside it): what its errors

@@ -20,8 +20,8 @@ written here:
   ``--accuracy-runs``: each level's run from rest at its own step) and by that step over
   the study's step;
 - ``two_way_search``: its budgets' runs (``runs``, ``segment_runs``, ``wired_runs``), one
-  after another, each at the seconds of the condition's range runs (warm starts of the
-  same kind);
+  after another, each at the seconds a run of the record's search jobs (the condition's
+  own, else all), or without one at the seconds of the condition's range runs;
 - ``acc_rank``, ``designs``, ``robust``: their measured times (the same record, or the
   figures below with their source; ``robust``, one job over all conditions, its share);
 - every other rule (scene checks, figures, tables, the report): seconds; the estimate
@@ -162,6 +162,18 @@ def search_runs(config: dict) -> int:
                for k in ("runs", "segment_runs", "wired_runs"))  # fmt: skip
 
 
+def search_run_seconds(condition: str | None, runs: list[dict], median: dict) -> float:
+    """Seconds of one of a two-way search's coupled runs: the record's search jobs' seconds
+    a run (the condition's own, else all of them; each run is warm from a neighbour's
+    limit cycle, shorter than a range job's warm start), else a range job's."""
+    jobs = [r for r in runs if r["rule"] == "two_way_search" and r.get("runs")]
+    own = [r for r in jobs if r["condition"] == condition] or jobs
+    if own:
+        return statistics.median(r["seconds"] / r["runs"] for r in own)
+    warm = coupled_seconds("warm_range", condition, "warm", runs)
+    return warm if warm is not None else median["warm_range"]
+
+
 def job_costs(
     jobs: Jobs,
     config: dict,
@@ -190,9 +202,8 @@ def job_costs(
             if rule == "warm_range":  # the best range is mostly the ACC range: a copy
                 share, copy_s = copied_share(wildcards.get("range"), runs)
                 seconds = share * copy_s + (1.0 - share) * seconds
-        elif rule == "two_way_search":  # its runs one after another, each a range's
-            own = coupled_seconds("warm_range", cond, "warm", runs)
-            per_run = (own if own is not None else median["warm_range"]) * factor
+        elif rule == "two_way_search":  # its runs one after another
+            per_run = search_run_seconds(cond, runs, median) * factor
             seconds = search_runs(config) * per_run
         elif rule in median:
             seconds = median[rule]

@@ -73,7 +73,7 @@ def summary_rows(conditions, kinds, study, study_dir):
             )
         except (ValueError, NotLimitCycleError) as exc:
             row["acc_optimal_R_Ohm"] = None
-            row["note"] = str(exc)[:120]
+            row["note"] = str(exc)
         out.append(row)
     return out
 

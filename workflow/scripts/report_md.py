@@ -523,6 +523,11 @@ def main():
                     ]
                 body.append(line)
             L += table(head, body)
+            # a load the table leaves out says why (the record's note, e.g. a motion
+            # steady in displacement but not in rate, which small loads follow)
+            L += [f"- {r['condition']}: no ACC optimal R: {r['note']}" for r in rows
+                  if r.get("note") and r.get("acc_optimal_R_Ohm") in (None, "")
+                  and not r["note"].startswith("no flutter")]  # fmt: skip
             L += [expected_error_note(errors, study, args.level, reference), ""]
         robust = study_dir / "robust.csv"
         if study == args.studies[0] and robust.exists():

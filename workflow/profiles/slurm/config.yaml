@@ -25,14 +25,19 @@ default-resources:
   mem_mb: 1000
   cpus_per_task: 1
 # Runtime (min) and memory (MB) from the default study's benchmark files
-# (benchmarks/measured/rule_resources.json: the default study with the rbf motion, which
-# costs the Laplacian's a step and holds a little more memory; coarse level, 3140270, an
-# idle 2-core machine):
-#   fsi        12 jobs, at most 323 s and 291 MB -> 60 min (about 11x: a slower node, a
-#              condition that needs its whole time.span) and 1000 MB (about 3.4x)
-#   warm_range  4 jobs (2 ran a coupled run, 2 copied an equal range's), at most 167 s and
+# (benchmarks/measured/rule_resources.json: the default study on the layer with 8 mm
+# ends, rbf motion, coarse level, a fresh clone on a 2-core machine, records
+# study_flag_ends8*):
+#   fsi        11 jobs (the twelfth ran in two sittings), at most 466 s and 294 MB -> 60
+#              min (about 8x: a slower node, a condition that needs its whole
+#              time.span) and 1000 MB (about 3.4x)
+#   warm_range  4 jobs (2 ran a coupled run, 2 copied an equal range's), at most 223 s and
 #              310 MB -> 30 min, 1000 MB
-#   acc_rank   24 jobs, at most 4.1 s and 161 MB -> 10 min, 500 MB
+#   acc_rank   24 jobs, at most 7.8 s and 163 MB -> 10 min, 500 MB
+#   two_way_search  2 jobs, at most 1831 s and 431 MB (11 coupled runs one after another)
+#              -> 120 min, 1000 MB: the default 30 min would cut it; wired_runs adds 4-6
+#              min a run
+#   two_way_robust  2 jobs, at most 128 s and 402 MB -> 30 min, 1000 MB
 #   designs, robust (measured by hand, /usr/bin/time, 1e4c4ed+, the default study's
 #              records, a 2-core machine shared with a 2-rank fluid run): designs 26 s
 #              and 540 MB a condition -> 10 min, 2000 MB; robust 117 s and 234 MB for 12
@@ -52,6 +57,14 @@ set-resources:
   acc_rank:
     runtime: 10
     mem_mb: 500
+  two_way_search:
+    runtime: 120
+    mem_mb: 1000
+    disk_mb: 4000
+  two_way_robust:
+    runtime: 30
+    mem_mb: 1000
+    disk_mb: 1000
   robust:
     runtime: 20
     mem_mb: 2000
