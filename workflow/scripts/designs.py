@@ -164,13 +164,16 @@ def design_map(conds, robust, path):
         if two:  # searched two-way: ringed, with what it harvests measured
             a.scatter([c["v"]], [c["rho"]], s=260, facecolors="none", edgecolors="tab:orange",
                       linewidths=2)  # fmt: skip
+            # left of the marker: the one-way label is right of it, and below-right a
+            # neighbour's at the grid's spacing of 0.4-0.6 kg/m^3
             a.annotate(f"two-way {two['power_W']:.3g} W\n{two['R_Ohm'][0]:.0f} Ohm",
-                       (c["v"], c["rho"]), fontsize=6.5, color="tab:orange", xytext=(6, -16),
-                       textcoords="offset points")  # fmt: skip
+                       (c["v"], c["rho"]), fontsize=6.5, color="tab:orange", xytext=(-12, -6),
+                       ha="right", textcoords="offset points")  # fmt: skip
     fig.colorbar(sc, ax=a, label="one-way power of the power optimum (W, an upper estimate)")
     a.set_xlabel("inlet velocity v (m/s)" if flow else "condition (no flow: in turn)")
     a.set_ylabel("fluid density rho (kg/m^3)" if flow else "limit-cycle frequency (Hz)")
-    a.legend(fontsize=7, loc="lower left")
+    # under the axes: inside, it hid a condition's label in the lower left
+    a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=2)
     a.set_title("power-optimal electrode and load over (v, rho)", fontsize=9)
     order = np.argsort([c["v"] for c in conds])
     for y, n in enumerate(order):
