@@ -117,13 +117,14 @@ def turek_hron() -> str:
     against today's."""
     from openfoam_cases.geometry.turek_hron import REFERENCE, REFERENCE_2006
 
-    head = ("case", "mesh", "cells", "wall grading", "viscous traction", "amplitude",
+    head = ("case", "mesh", "cells", "step", "wall grading", "viscous traction", "amplitude",
             "error", "2006", "frequency", "error", "2006", "wall per simulated s",
             "coupling iterations a step")  # fmt: skip
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for case in ("fsi3", "fsi2"):
         # the runs of the first records had no viscous traction; *_viscous ones have it
-        names = [n for n in (case, f"{case}_viscous", f"{case}_layer")
+        # and *_dt the time-step study (the scene's step halved and quartered)
+        names = [n for n in (case, f"{case}_viscous", f"{case}_layer", f"{case}_dt")
                  if (MEASURED / f"turek_hron_{n}.json").exists()]  # fmt: skip
         recs = [_load(f"turek_hron_{n}.json") for n in names]
         ref, old = REFERENCE[case], REFERENCE_2006[case]
@@ -132,7 +133,7 @@ def turek_hron() -> str:
                 continue
             a, f = r["amplitude_m"], r["frequency_hz"]
             lines.append(
-                f"| {case.upper()} | {r['mesh']} | {r['cells']} | "
+                f"| {case.upper()} | {r['mesh']} | {r['cells']} | {r['dt_s']:g} s | "
                 f"{r.get('wall_grading', 1.0):g} | "
                 f"{'on' if r.get('viscous_traction') else 'off'} | {1000 * a:.1f} mm | "
                 f"{100 * (a / ref['amplitude_m'] - 1):+.1f} % | "
@@ -142,11 +143,12 @@ def turek_hron() -> str:
                 f"{r['wall_per_simulated_s']:.0f} s | {r['iterations_mean']:.2f} |"
             )
         lines.append(
-            f"| {case.upper()} | Featflow (today) | | | | {1000 * ref['amplitude_m']:.2f} mm | "
+            f"| {case.upper()} | Featflow (today) | | {ref['dt_s']:g} s | | | "
+            f"{1000 * ref['amplitude_m']:.2f} mm | "
             f"| | {ref['frequency_hz']:g} Hz | | | | |"
         )
         lines.append(
-            f"| {case.upper()} | Turek & Hron 2006 | | | | {1000 * old['amplitude_m']:.2f} mm | "
+            f"| {case.upper()} | Turek & Hron 2006 | | | | | {1000 * old['amplitude_m']:.2f} mm | "
             f"| | {old['frequency_hz']:g} Hz | | | | |"
         )
     return "\n".join(lines)

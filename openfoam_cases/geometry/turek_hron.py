@@ -52,8 +52,8 @@ __all__ = ["turek_hron", "RADIUS", "THICKNESS", "REFERENCE", "REFERENCE_2006"]
 #: (tutorials/fluidSolidInteraction/HronTurek/verification) quotes them, with an
 #: uncertainty of about 1-2 %. They supersede REFERENCE_2006.
 REFERENCE = {
-    "fsi2": {"mean_m": 1.30e-3, "amplitude_m": 81.6e-3, "frequency_hz": 1.93},
-    "fsi3": {"mean_m": 1.47e-3, "amplitude_m": 34.99e-3, "frequency_hz": 5.46},
+    "fsi2": {"mean_m": 1.30e-3, "amplitude_m": 81.6e-3, "frequency_hz": 1.93, "dt_s": 5.0e-4},
+    "fsi3": {"mean_m": 1.47e-3, "amplitude_m": 34.99e-3, "frequency_hz": 5.46, "dt_s": 2.5e-4},
 }
 #: Turek & Hron (2006), Tables 12 (FSI2) and 13 (FSI3), finest level: kept as history.
 REFERENCE_2006 = {
