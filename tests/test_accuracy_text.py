@@ -56,3 +56,11 @@ def test_the_level_rule_in_words():
     assert "`fine` is the cheapest level that meets it" in text
     assert "medium: ACC ranges within 10 mm, voltages up to 2.5 % off" in text
     assert "no level run meets it" in level_rule_text(rows, voltage_percent=0.5)
+    # the precise level's rule, by its name; each level's cost a period against coarse's
+    for r in rows:
+        r["core_s_per_period"] = {"coarse": 20.0, "medium": 120.0, "fine": 800.0}[r["level"]]
+    text = level_rule_text(rows, voltage_percent=1.0, rule="precise-level")
+    assert text.startswith("The precise-level rule (") and "within 1 % of the" in text
+    assert "`fine` is the cheapest level that meets it" in text
+    assert "fine (40x coarse's core-seconds a period): " in text
+    assert "medium (6x coarse's core-seconds a period): " in text and "coarse (" not in text

@@ -121,17 +121,34 @@ def _unmeasured_text(unmeasured) -> str:
     return f", but {', '.join(runs)} {said} (no clean order from three levels): unmeasured"
 
 
-def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0):
+def _cost_text(rows: list[dict], level: str) -> str:
+    """A level's cost a simulated period over the coarse level's, on the branches that
+    measured both (their mean ratio): `` (6.1x coarse's core-seconds a period)``, or
+    empty."""
+    cost = {(r["branch"], r.get("level")): r.get("core_s_per_period") for r in rows
+            if r.get("kind") == "level"}  # fmt: skip
+    ratios = [c / cost[(b, "coarse")] for (b, lvl), c in cost.items()
+              if lvl == level and c and cost.get((b, "coarse"))]  # fmt: skip
+    if level == "coarse" or not ratios:
+        return ""
+    return f" ({sum(ratios) / len(ratios):.0f}x coarse's core-seconds a period)"
+
+
+def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: float = 3.0,
+                    rule: str = "default-level"):  # fmt: skip
     """:func:`acc.convergence.level_rule` in one paragraph (the report's and the docs'
-    words); ``range_mm`` (mm) and ``voltage_percent`` (%) are the rule's tolerances."""
+    words); ``range_mm`` (mm) and ``voltage_percent`` (%) are the rule's tolerances,
+    ``rule`` its name (the default level's at 3 %, the precise level's at 1 %). Each
+    level's cost a period beside it, against coarse's, where the rows measured it."""
     chosen, verdicts = level_rule(rows, range_mm, voltage_percent)
-    head = (f"The default-level rule (the ACC ranges within {range_mm:g} mm of the finest "
+    head = (f"The {rule} rule (the ACC ranges within {range_mm:g} mm of the finest "
             f"level's in both studies, the voltages within {voltage_percent:g} % of the "
             "reference, on every branch): ")  # fmt: skip
     verdict = (f"`{chosen}` is the cheapest level that meets it" if chosen
                else "no level run meets it")  # fmt: skip
     per = "; ".join(
-        f"{v['level']}: ACC ranges within {v['worst_range_shift_mm']:.0f} mm, voltages up to "
+        f"{v['level']}{_cost_text(rows, v['level'])}: ACC ranges within "
+        f"{v['worst_range_shift_mm']:.0f} mm, voltages up to "
         f"{v['worst_voltage_error_percent']:.1f} % off" + _unmeasured_text(v.get("unmeasured"))
         for v in verdicts
     )

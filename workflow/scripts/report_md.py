@@ -157,7 +157,9 @@ def accuracy_section(accuracy, record, results, level, reference=""):
               "(`config/accuracy.yaml`) against its reference level: "
               + ("; ".join(errs) if errs else "not measured yet") + "."
               + (f" {reference}" if reference else ""), ""]  # fmt: skip
-        L += [level_rule_text(accuracy), ""]
+        # the default level's rule, and the precise level's: what 1 % costs
+        L += [level_rule_text(accuracy), "",
+              level_rule_text(accuracy, voltage_percent=1.0, rule="precise-level"), ""]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
         L += [f"![accuracy against cost]({figure.name})", "",
