@@ -24,6 +24,7 @@ __all__ = [
     "check_references",
     "condition_levels",
     "condition_overrides",
+    "record_level",
     "condition_scene",
 ]
 
@@ -63,6 +64,15 @@ def condition_levels(config: dict) -> dict[str, str]:
     """Each condition's accuracy level: its own (``levels``), else the study's."""
     own = config.get("levels") or {}
     return {c: own.get(c, config["accuracy"]) for c in config["conditions"]}
+
+
+def record_level(config: dict) -> str:
+    """The accuracy study's level whose measured errors and cost the study's level
+    (``accuracy``) has: the level of its mesh. The accuracy study names its levels after
+    their meshes, so ``precise`` (fine's mesh, step and tolerance: the level the 1 % rule
+    picks) is measured as ``fine``; a level without ``fluid.mesh`` is its own name."""
+    level = config["accuracy"]
+    return str((config["accuracy_levels"].get(level) or {}).get("fluid.mesh", level))
 
 
 def check_references(config: dict) -> None:

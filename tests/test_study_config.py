@@ -38,3 +38,15 @@ def test_a_bad_extends_is_refused_naming_it(files, match, tmp_path):
         _write(tmp_path / name, data)
     with pytest.raises(ValueError, match=match):
         load_study_config(tmp_path / "top.yaml", tmp_path)
+
+
+def test_a_level_is_measured_as_the_accuracy_study_level_of_its_mesh():
+    """The accuracy study names its levels after their meshes: a level on fine's mesh
+    (precise) has fine's errors and cost; a level without a mesh is its own name."""
+    from peh_scene.study_config import record_level
+
+    levels = {"coarse": {"fluid.mesh": "coarse"}, "precise": {"fluid.mesh": "fine"},
+              "tiny": {}}  # fmt: skip
+    assert record_level({"accuracy": "precise", "accuracy_levels": levels}) == "fine"
+    assert record_level({"accuracy": "coarse", "accuracy_levels": levels}) == "coarse"
+    assert record_level({"accuracy": "tiny", "accuracy_levels": levels}) == "tiny"

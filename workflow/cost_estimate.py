@@ -54,7 +54,7 @@ from pathlib import Path
 from acc.two_way_search import SearchBudget
 from peh_io import write_text
 from peh_io.records import OUT_HELP, record_file, rel
-from peh_scene.study_config import load_study_config
+from peh_scene.study_config import load_study_config, record_level
 
 ROOT = Path(__file__).resolve().parents[1]
 MEASURED = ROOT / "benchmarks/measured"
@@ -96,8 +96,8 @@ def level_factor(
 ) -> tuple[float, str]:
     """How much dearer a coupled job of the study's level is than the default study's
     (from ``accuracy_runs``, the accuracy study's record)."""
-    level = config["accuracy"]
-    dt = float(config["accuracy_levels"][level].get("fluid.dt", 4.0e-4))
+    dt = float(config["accuracy_levels"][config["accuracy"]].get("fluid.dt", 4.0e-4))
+    level = record_level(config)  # measured as the accuracy study's level of its mesh
     runs = json.loads(accuracy_runs.read_text())
     rows = runs["rows"] if isinstance(runs, dict) else runs
     cost = {r["condition"]: r.get("core_s_per_period") for r in rows}

@@ -12,6 +12,7 @@ from peh_scene.study_config import (
     condition_overrides,
     condition_scene,
     extend_config,
+    record_level,
 )
 
 # a study that extends another (config/paper.yaml): the other's keys under its own; in
@@ -193,7 +194,8 @@ ACCURACY_RECORD = (
 REPORT_ARGS = (
     f"--results {RESULTS} --name {NAME} --studies {' '.join(STUDIES)} --out {REPORT} "
     + (f"--accuracy {ACCURACY_RECORD} " if ACCURACY_RECORD else "")
-    + f"--level {config['accuracy']} "
+    # the errors of the accuracy study's level of the same mesh (precise: fine's)
+    + f"--level {record_level(config)} "
     f"--conditions {' '.join(CONDITIONS)} --kinds {' '.join(RUN_KIND.values())}"
 )
 
