@@ -217,6 +217,16 @@ def accuracy_rbf_table() -> str:
     return table(rows) + "\n\n" + level_rule_text(rows)
 
 
+def accuracy_ends_table() -> str:
+    """The default study's mesh (the layer with 8 mm ends, rbf): its accuracy study's
+    runs, and the default and the precise level's rules."""
+    from workflow.scripts.accuracy_text import level_rule_text, table
+
+    rows = _load("accuracy_layer_ends8_runs.json")
+    return (table(rows) + "\n\n" + level_rule_text(rows) + "\n\n"
+            + level_rule_text(rows, voltage_percent=1.0, rule="precise-level"))  # fmt: skip
+
+
 def accuracy_two_level() -> str:
     """Richardson from coarse and medium at an order known only to a band, on the rbf
     levels (acc.convergence.two_level_estimates)."""
@@ -799,6 +809,7 @@ BLOCKS = {
     "wired_proof": wired_proof,
     "accuracy_two_level": accuracy_two_level,
     "accuracy_rbf_table": accuracy_rbf_table,
+    "accuracy_ends_table": accuracy_ends_table,
     "motion_study": motion_study,
     "designs_two_way": designs_two_way,
     "two_way_loads": two_way_loads,
