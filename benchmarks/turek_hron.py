@@ -122,8 +122,8 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
     for run, row in zip(runs, rows, strict=True):
         t, uy = tip_history(run)
         label = (
-            f"{row['mesh']} ({row['cells']} cells), {row['rotation']} rotations, "
-            f"rho_inf {row['rho_inf']:g}, reuse {row['reuse']}"
+            f"{row['mesh']} ({row['cells']} cells), dt {row['dt_s']:g} s, "
+            f"{row['rotation']} rotations, rho_inf {row['rho_inf']:g}, reuse {row['reuse']}"
         )
         if row.get("mesh_motion", "laplacian") != "laplacian":
             label += f", {row['mesh_motion']} motion"

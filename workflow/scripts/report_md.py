@@ -158,8 +158,12 @@ def accuracy_section(accuracy, record, results, level, reference=""):
               + ("; ".join(errs) if errs else "not measured yet") + "."
               + (f" {reference}" if reference else ""), ""]  # fmt: skip
         # the default level's rule, and the precise level's: what 1 % costs
-        L += [level_rule_text(accuracy), "",
-              level_rule_text(accuracy, voltage_percent=1.0, rule="precise-level"), ""]
+        L += [
+            level_rule_text(accuracy),
+            "",
+            level_rule_text(accuracy, voltage_percent=1.0, rule="precise-level"),
+            "",
+        ]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
         L += [f"![accuracy against cost]({figure.name})", "",
