@@ -64,6 +64,7 @@ def run_figures(run_dir: Path, benchmark: str) -> dict:
         "reuse": reuse,
         "rotation": scene.coupling.rotation,
         "predictor": scene.coupling.predictor,
+        "coupling_tolerance": scene.coupling.tolerance,
         "end_s": scene.time.end,
         # from the per-step table, so a resumed run counts all its steps (not start-up)
         "wall_s": float(sum(getattr(r, k) for r in rows for k in WALL_PARTS)),
@@ -131,6 +132,8 @@ def figure(runs: list[Path], rows: list[dict], benchmark: str, path: Path) -> No
             label += f", grading {row['wall_grading']:g}"
         if row.get("layer_first_cell_m") is not None:
             label += f", layer {1e3 * row['layer_first_cell_m']:.3g} mm"
+        if row.get("coupling_tolerance", 1e-4) != 1e-4:
+            label += f", coupling tolerance {row['coupling_tolerance']:g}"
         if row.get("predictor", "beam") != "beam":
             label += f", {row['predictor']} predictor"
         ax.plot(t, 1e3 * uy, lw=0.8, label=label)
