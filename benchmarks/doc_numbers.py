@@ -220,11 +220,10 @@ def accuracy_rbf_table() -> str:
 def accuracy_ends_table() -> str:
     """The default study's mesh (the layer with 8 mm ends, rbf): its accuracy study's
     runs, and the default and the precise level's rules."""
-    from workflow.scripts.accuracy_text import level_rule_text, table
+    from workflow.scripts.accuracy_text import level_rules_text, table
 
     rows = _load("accuracy_layer_ends8_runs.json")
-    return (table(rows) + "\n\n" + level_rule_text(rows) + "\n\n"
-            + level_rule_text(rows, voltage_percent=1.0, rule="precise-level"))  # fmt: skip
+    return "\n\n".join([table(rows), *level_rules_text(rows)])
 
 
 def accuracy_two_level() -> str:

@@ -76,13 +76,13 @@ def search_job(bench: Path) -> dict | None:
     """A ``two_way_search`` job: its wall seconds and the coupled runs it spent (its
     ``run*``, ``seg*`` and ``wire*`` folders with a summary), one after another; None
     for a job that spent none."""
-    folders = [d for pattern in ("run*", "seg*", "wire*")
-               for d in sorted((bench.parent.parent / "two_way_search").glob(pattern))
-               if RunFolder(d).summary.exists()]  # fmt: skip
-    if not folders:
+    search = bench.parent.parent / "two_way_search"
+    done = [(d, s) for pattern in ("run*", "seg*", "wire*") for d in sorted(search.glob(pattern))
+            if (s := RunFolder(d).read_summary()) is not None]  # fmt: skip
+    if not done:
         return None
-    steps = [json.loads(RunFolder(d).summary.read_text()).get("fluid_timings", {}).get("steps")
-             for d in folders]  # fmt: skip
+    folders = [d for d, _ in done]
+    steps = [s.get("fluid_timings", {}).get("steps") for _, s in done]
     return {
         "rule": "two_way_search", "condition": bench.parent.parent.name, "range": None,
         "start": "warm", "seconds": round(read_benchmark(bench)["s"], 1),

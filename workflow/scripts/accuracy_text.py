@@ -26,6 +26,7 @@ __all__ = [
     "table",
     "breach_text",
     "level_rule_text",
+    "level_rules_text",
     "level_voltage_errors",
     "nearest_branch",
     "with_error",
@@ -153,6 +154,13 @@ def level_rule_text(rows: list[dict], range_mm: float = 5.0, voltage_percent: fl
         for v in verdicts
     )
     return head + verdict + (f" ({per})." if per else ".")
+
+
+def level_rules_text(rows: list[dict]) -> list[str]:
+    """The default level's rule (voltages within 3 %) and the precise level's (1 %), a
+    paragraph each (:func:`level_rule_text`): the report's and the docs' pair."""
+    return [level_rule_text(rows),
+            level_rule_text(rows, voltage_percent=1.0, rule="precise-level")]  # fmt: skip
 
 
 def level_voltage_errors(rows: list[dict], level: str) -> dict:

@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 
 from accuracy_text import (  # beside this script: its folder is on the path
-    level_rule_text,
+    level_rules_text,
     level_voltage_errors,
     nearest_branch,
     with_error,
@@ -158,12 +158,8 @@ def accuracy_section(accuracy, record, results, level, reference=""):
               + ("; ".join(errs) if errs else "not measured yet") + "."
               + (f" {reference}" if reference else ""), ""]  # fmt: skip
         # the default level's rule, and the precise level's: what 1 % costs
-        L += [
-            level_rule_text(accuracy),
-            "",
-            level_rule_text(accuracy, voltage_percent=1.0, rule="precise-level"),
-            "",
-        ]
+        for text in level_rules_text(accuracy):
+            L += [text, ""]
     if figure.exists():
         write_bytes(results / figure.name, figure.read_bytes())
         L += [f"![accuracy against cost]({figure.name})", "",
